@@ -1,0 +1,95 @@
+// The leg subsystem (paper section 2.2): the motion FIFO, control commands that bypass it, the
+// transient profiler, odometry and terminating conditions located inside the control period.
+// ROS-free; the caller hands it time (it never reads a clock).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "yamabico_leg/core/leg_parameters.h"
+#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/motion_command.h"
+#include "yamabico_leg/core/reply.h"
+#include "yamabico_leg/core/wheel_driver.h"
+
+namespace yamabico_leg {
+namespace core {
+
+// What leg/execute returns (SPEC 5).
+struct ExecuteResult {
+  bool success = false;
+  std::string message;            // the error when !success
+  std::vector<uint32_t> ids;      // ids of the queued motion commands, in order
+  std::vector<double> values;     // values of the `get`s, in order
+};
+
+// A point of a travelled or predicted path.
+struct PathSample {
+  double time = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+  double vr = 0.0;
+  double vl = 0.0;
+  uint32_t command_id = 0;
+  bool transient = false;      // a wheel is accelerating
+  bool command_start = false;  // a motion command began at this instant (the paper's arrows)
+};
+
+class LegEngine {
+ public:
+  // `driver` is not owned and must outlive the engine. Throws std::invalid_argument on bad
+  // parameters.
+  LegEngine(const LegParameters& parameters, WheelDriver* driver);
+  ~LegEngine();
+  LegEngine(const LegEngine&) = delete;
+  LegEngine& operator=(const LegEngine&) = delete;
+
+  // A command sequence in the language (SPEC 3). All or nothing: on any error nothing is queued
+  // or executed, an ERROR reply is made and `message` says where and what. Motion commands get
+  // ACCEPTED replies and ids; `get` replies VALUE at once; update writes at once; set, reset,
+  // terminate and cancel take effect at the start of the next tick, in order.
+  ExecuteResult execute(std::string_view text);
+  ExecuteResult execute(const MotionCommand& command);
+  ExecuteResult execute(const ControlCommand& command);
+
+  // One control period. The first call only reads the driver and plans; later calls read the
+  // encoders at `time`, integrate odometry, release the replies of events that happened since
+  // the last tick, apply deferred control commands and plan [time, time + period].
+  void tick(double time);
+
+  // Driver fault or emergency stop: ABORTED for the executing command, CANCELLED for the queue,
+  // zero set-points written to the driver at once.
+  void abort(const std::string& reason);
+
+  // Replies made since the last call, in order.
+  std::vector<Reply> takeReplies();
+
+  // The leg status at the last tick (with `update`s applied since).
+  const LegStatus& status() const;
+  double time() const;
+  const LegParameters& parameters() const;
+  // True while a motion command executes or waits, or replies of planned events are pending.
+  bool busy() const;
+  // Both wheel set-points and measured speeds are zero.
+  bool atRest() const;
+  // Travelled path samples recorded at each tick and at each command start since the last call.
+  std::vector<PathSample> takePathSamples();
+
+  // The path the queued commands will produce from now on (ideal base), sampled every `step`
+  // seconds and at every command start, for at most `horizon` seconds or until the queue is done
+  // and the robot is at rest. Runs a copy of this engine; does not touch this one.
+  std::vector<PathSample> predictPath(double horizon, double step) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  WheelDriver* driver_;
+};
+
+}  // namespace core
+}  // namespace yamabico_leg

@@ -1,0 +1,62 @@
+// Commands of the paper's section 2: motion commands (queued in the FIFO) and control commands
+// (executed at once, bypassing it).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "yamabico_leg/core/leg_status.h"
+
+namespace yamabico_leg {
+namespace core {
+
+enum class Operation { kGoStraight, kTurn, kSpin };
+
+const char* operationName(Operation operation);  // "gostraight", "turn", "spin"
+
+// <terminating condition> (paper 2.2.1 (5)).
+struct TerminatingCondition {
+  enum class Kind { kVariable, kSpeed, kStraight, kConstantSpeed };
+  Kind kind = Kind::kVariable;
+  Variable variable = Variable::kSSO;  // kVariable only
+  double value = 0.0;                  // kVariable and kSpeed: the target k, SI units
+
+  // Text in the language, e.g. "SSO = 1.5", "speed = 0", "STR", "CNS".
+  std::string describe() const;
+};
+
+struct MotionCommand {
+  Operation operation = Operation::kGoStraight;
+  double radius = 0.0;  // m, turn only; > 0 steers left
+  double speed = 0.0;   // m/s: centre speed (gostraight, turn), right wheel speed (spin)
+  std::vector<TerminatingCondition> until;  // ends at the first satisfied; empty: never ends
+  bool stop = false;                        // extension "and stop" (SPEC 4.6)
+  std::string tag;                          // sender's label, echoed in every reply about it
+
+  // Text in the language, e.g. "turn with 0.5 in 0.3 until DDO = 0.785398 and stop".
+  std::string describe() const;
+};
+
+// Checks what the grammar cannot: finite numbers, turn radius != 0, `and stop` allowed (SPEC 3.1,
+// 4.6). Returns an error message, or nothing when the command is valid.
+std::optional<std::string> validateMotionCommand(const MotionCommand& command);
+
+struct ControlCommand {
+  enum class Kind { kGet, kUpdate, kSet, kReset, kTerminate, kCancel };
+  Kind kind = Kind::kGet;
+  Variable variable = Variable::kSS;    // get, update
+  Interval interval = Interval::kSSI;   // set, reset
+  double value = 0.0;                   // update, set
+
+  std::string describe() const;
+};
+
+// Checks an update/set value (finite; interval > 0; update only on XX YY DD SS).
+std::optional<std::string> validateControlCommand(const ControlCommand& command);
+
+using Command = std::variant<MotionCommand, ControlCommand>;
+
+}  // namespace core
+}  // namespace yamabico_leg

@@ -1,0 +1,42 @@
+// Odometry from encoder readings alone (SPEC 6). Between two readings each wheel's speed is
+// reconstructed as the commanded profile (its shape only: the breakpoints where accelerations
+// change) plus the unique quadratic correction that matches the measured speeds at both readings
+// and the measured angle increment. The increments of SS and DD therefore come from the encoders
+// exactly, and with an ideal base the reconstruction is the trochoid itself (DESIGN "Odometry").
+#pragma once
+
+#include <vector>
+
+#include "yamabico_leg/core/path_integration.h"
+#include "yamabico_leg/core/wheel_driver.h"
+
+namespace yamabico_leg {
+namespace core {
+
+class Odometry {
+ public:
+  Odometry(double tread, double wheel_radius);
+
+  // Takes `reading` as the starting point of the next integration.
+  void reset(const WheelReading& reading);
+  bool initialized() const { return initialized_; }
+  const WheelReading& lastReading() const { return last_; }
+
+  // Advances `state` from the previous reading to `reading`. `commanded` is the profile written to
+  // the driver for that interval (joint units, absolute times); it may be empty, or cover only a
+  // part of the interval (the last velocities are then held).
+  PathState integrate(const PathState& state, const WheelReading& reading,
+                      const std::vector<WheelSegment>& commanded);
+
+  double tread() const { return tread_; }
+  double wheelRadius() const { return wheel_radius_; }
+
+ private:
+  double tread_;
+  double wheel_radius_;
+  bool initialized_ = false;
+  WheelReading last_;
+};
+
+}  // namespace core
+}  // namespace yamabico_leg
