@@ -85,8 +85,10 @@ class LegEngine {
   // and the robot is at rest. Runs a copy of this engine; does not touch this one.
   std::vector<PathSample> predictPath(double horizon, double step) const;
 
- private:
+  // Opaque; public only so the implementation's helper functions can name it.
   struct State;
+
+ private:
   std::unique_ptr<State> state_;
   WheelDriver* driver_;
 };

@@ -1,0 +1,149 @@
+#include "yamabico_leg/core/odometry.h"
+
+#include <algorithm>
+
+namespace yamabico_leg {
+namespace core {
+namespace {
+
+// The commanded joint velocity of one wheel on [t0, t1], as pieces of (start, duration, v0, a).
+struct LinearPiece {
+  double start;
+  double duration;
+  double velocity;
+  double acceleration;
+};
+
+// Splits [t0, t1] at the commanded breakpoints; where the command does not cover the interval the
+// last velocity (or `fallback` before any) is held.
+std::vector<LinearPiece> commandedPieces(const std::vector<WheelSegment>& commanded, double t0,
+                                         double t1, bool right, double fallback) {
+  std::vector<LinearPiece> pieces;
+  double t = t0;
+  double held = fallback;
+  for (const WheelSegment& seg : commanded) {
+    const double v0 = right ? seg.right_velocity : seg.left_velocity;
+    const double a = right ? seg.right_acceleration : seg.left_acceleration;
+    const double s0 = std::max(seg.start, t);
+    const double s1 = std::min(seg.end(), t1);
+    if (seg.start > t && t < t1) {  // a gap before this segment
+      const double gap_end = std::min(seg.start, t1);
+      pieces.push_back({t, gap_end - t, held, 0.0});
+      t = gap_end;
+    }
+    if (s1 > s0) {
+      pieces.push_back({s0, s1 - s0, v0 + a * (s0 - seg.start), a});
+      t = s1;
+    }
+    held = v0 + a * seg.duration;
+  }
+  if (t < t1) pieces.push_back({t, t1 - t, held, 0.0});
+  return pieces;
+}
+
+// Integral and end value of the pieces.
+double piecesIntegral(const std::vector<LinearPiece>& pieces) {
+  double sum = 0.0;
+  for (const LinearPiece& p : pieces) {
+    sum += p.duration * (p.velocity + 0.5 * p.acceleration * p.duration);
+  }
+  return sum;
+}
+
+}  // namespace
+
+Odometry::Odometry(double tread, double wheel_radius)
+    : tread_(tread), wheel_radius_(wheel_radius) {}
+
+void Odometry::reset(const WheelReading& reading) {
+  last_ = reading;
+  initialized_ = true;
+}
+
+PathState Odometry::integrate(const PathState& state, const WheelReading& reading,
+                              const std::vector<WheelSegment>& commanded) {
+  if (!initialized_) {
+    reset(reading);
+    return state;
+  }
+  const double t0 = last_.time;
+  const double t1 = reading.time;
+  const double period = t1 - t0;
+  if (period <= 0.0) {
+    last_ = reading;
+    return state;
+  }
+
+  // Per wheel: commanded shape + quadratic correction e(t) = e0 + e1 t + e2 t^2 on [0, T] that
+  // matches the measured velocities at both readings and the measured angle increment.
+  struct Wheel {
+    std::vector<LinearPiece> pieces;
+    double e0, e1, e2;
+  };
+  auto makeWheel = [&](bool right) {
+    Wheel w;
+    const double v_start = right ? last_.right_velocity : last_.left_velocity;
+    const double v_end = right ? reading.right_velocity : reading.left_velocity;
+    const double angle = right ? reading.right_angle - last_.right_angle
+                               : reading.left_angle - last_.left_angle;
+    w.pieces = commandedPieces(commanded, t0, t1, right, v_start);
+    const LinearPiece& first = w.pieces.front();
+    const LinearPiece& last = w.pieces.back();
+    const double c_start = first.velocity;
+    const double c_end = last.velocity + last.acceleration * last.duration;
+    const double e_start = v_start - c_start;
+    const double e_end = v_end - c_end;
+    const double e_area = angle - piecesIntegral(w.pieces);
+    // Conditions: e(0) = e_start, e(T) = e_end, integral over [0, T] = e_area.
+    w.e0 = e_start;
+    w.e2 = 6.0 * (0.5 * (e_start + e_end) * period - e_area) / (period * period * period);
+    w.e1 = (e_end - e_start - w.e2 * period * period) / period;
+    return w;
+  };
+  const Wheel right = makeWheel(true);
+  const Wheel left = makeWheel(false);
+
+  // Integrate on the union of both wheels' breakpoints.
+  std::vector<double> cuts{t0, t1};
+  for (const Wheel* w : {&right, &left}) {
+    for (const LinearPiece& p : w->pieces) cuts.push_back(p.start);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+
+  auto surfacePolynomial = [&](const Wheel& w, double a, double b) {
+    // Velocity on [a, b] in local time u = t - a: commanded linear piece + correction, in m/s.
+    const LinearPiece* piece = &w.pieces.back();
+    for (const LinearPiece& p : w.pieces) {
+      if (a >= p.start - 1e-15 && a < p.start + p.duration) {
+        piece = &p;
+        break;
+      }
+    }
+    const double tau = a - t0;  // correction's time at the start of [a, b]
+    const double cv = piece->velocity + piece->acceleration * (a - piece->start);
+    SpeedPolynomial poly;
+    poly.c0 = cv + w.e0 + w.e1 * tau + w.e2 * tau * tau;
+    poly.c1 = piece->acceleration + w.e1 + 2.0 * w.e2 * tau;
+    poly.c2 = w.e2;
+    (void)b;
+    poly.c0 *= wheel_radius_;
+    poly.c1 *= wheel_radius_;
+    poly.c2 *= wheel_radius_;
+    return poly;
+  };
+
+  PathState out = state;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double a = cuts[i];
+    const double b = cuts[i + 1];
+    if (a < t0 || b > t1 || b <= a) continue;
+    WheelSpeedPiece piece{surfacePolynomial(left, a, b), surfacePolynomial(right, a, b)};
+    out = advancePath(out, piece, tread_, b - a);
+  }
+  last_ = reading;
+  return out;
+}
+
+}  // namespace core
+}  // namespace yamabico_leg
