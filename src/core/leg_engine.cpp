@@ -30,7 +30,7 @@ constexpr double kSameInstant = 1e-12;
 // A safety net against a pathological event storm in one period (e.g. SSI = 1e-12 m).
 constexpr int kMaxEventsPerTick = 100000;
 
-std::string formatNumber(double value) {
+std::string shortNumber(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.6g", value);
   return buffer;
@@ -317,9 +317,9 @@ void targetSpeeds(const State& s, const MotionCommand& c, double* rts, double* l
   const double limit = s.parameters.max_wheel_speed;
   if (top > limit) {
     const double factor = limit / top;
-    *note = "speed limited: wheel targets " + formatNumber(*rts) + ", " + formatNumber(*lts) +
-            " m/s scaled by " + formatNumber(factor) + " to max_wheel_speed " +
-            formatNumber(limit) + " m/s";
+    *note = "speed limited: wheel targets " + shortNumber(*rts) + ", " + shortNumber(*lts) +
+            " m/s scaled by " + shortNumber(factor) + " to max_wheel_speed " +
+            shortNumber(limit) + " m/s";
     *rts *= factor;
     *lts *= factor;
   }
@@ -548,7 +548,8 @@ void releasePending(State& s, double upto) {
       if (p.has_sample) s.samples.push_back(p.sample);
       s.replies.push_back(std::move(p.reply));
     } else {
-      s.pending[kept++] = std::move(p);
+      if (kept != i) s.pending[kept] = std::move(p);  // never self-move: it empties strings
+      ++kept;
     }
   }
   s.pending.resize(kept);

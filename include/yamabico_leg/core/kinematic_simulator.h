@@ -1,6 +1,21 @@
 // A simulated differential-drive base behind the WheelDriver interface (SPEC 6), like
 // ros_control's diffbot. Ideal by default: each wheel follows the commanded profile exactly and
 // the encoders are exact. The options model a real base.
+//
+// Model (all joint quantities in rad and rad/s, positive forward; REP-103 pose):
+// - The set-point of each wheel is the stored command's profile where a segment covers the time,
+//   the previous set-point (the one in force at the write) before the profile's first segment,
+//   the last segment's end velocity in a gap between segments, and the command's
+//   left_velocity / right_velocity after the profile (always, for an empty profile).
+// - Joint velocity: equal to the set-point (ideal), or a first-order lag behind it
+//   (motor_time_constant > 0), both in closed form, as are the joint angles.
+// - Ground truth: the true wheel ground speed is wheel_radius * (1 + radius_error) * slip * joint
+//   velocity; the centre moves at v = (vr + vl) / 2 and turns at (vr - vl) / tread. theta and s are
+//   the closed-form integrals; x and y are integrated by adaptive Simpson quadrature on the
+//   closed-form heading (independent of path_integration.cpp), to about 1e-12 m per second.
+// - Encoders: the joint angle, floored to whole ticks when encoder_ticks_per_rev > 0, and the
+//   joint velocity (as a motor driver reports it; where an ideal set-point jumps at the read time,
+//   the velocity reached just before). Radius error and slip never reach them.
 #pragma once
 
 #include <cstdint>
@@ -15,22 +30,35 @@ namespace yamabico_leg {
 namespace core {
 
 struct SimulatorOptions {
-  double motor_time_constant = 0.0;   // s, first-order lag of each wheel's velocity; 0: none
-  int encoder_ticks_per_rev = 0;      // angle resolution of the encoders; 0: exact
-  double left_radius_error = 0.0;     // relative: true radius = wheel_radius * (1 + error)
+  double motor_time_constant = 0.0;  // s, first-order lag of each wheel's velocity; 0: none
+  int encoder_ticks_per_rev = 0;     // angle resolution of the encoders; 0: exact
+  double left_radius_error = 0.0;    // relative: true radius = wheel_radius * (1 + error)
   double right_radius_error = 0.0;
-  double slip_noise = 0.0;            // std. dev. of the relative slip of each wheel per read
-  uint32_t seed = 1;                  // for slip_noise
+  // Std. dev. of the relative slip: over each read interval (of positive length) each wheel's
+  // ground travel is multiplied by 1 + slip_noise * z, z ~ N(0, 1), drawn left then right from
+  // std::mt19937(seed) through one std::normal_distribution. 0: no slip and no draws.
+  double slip_noise = 0.0;
+  uint32_t seed = 1;  // for slip_noise
 
-  std::string validate() const;  // empty when valid
+  // Empty when valid, else a message naming the first bad option and its value, e.g.
+  // "motor_time_constant must be >= 0, got -1".
+  std::string validate() const;
 };
 
 class KinematicSimulator : public WheelDriver {
  public:
-  // `tread` and `wheel_radius` are the nominal geometry the leg believes in.
+  // `tread` and `wheel_radius` are the nominal geometry the leg believes in. Throws
+  // std::invalid_argument when tread or wheel_radius is not finite and > 0, or with the message of
+  // options.validate() when the options are invalid.
   KinematicSimulator(double tread, double wheel_radius, const SimulatorOptions& options = {});
 
+  // Advances the simulation to `time` (never backward: an earlier time reports the current state)
+  // and reports the encoders at the simulator's time. An injected fault makes it return false with
+  // that error once; the wheels still move to `time`. False also for a non-finite time.
   bool read(double time, WheelReading* reading, std::string* error) override;
+  // Stores the command (see the model above). False, keeping the previous command, when a value is
+  // not finite or a segment's duration is negative. Zero-length segments are ignored; segments are
+  // taken in order of start, a later one overriding an earlier one from its start.
   bool write(const WheelCommand& command, std::string* error) override;
 
   // Ground truth, from the true wheel motion (never from the encoders).
@@ -44,7 +72,10 @@ class KinematicSimulator : public WheelDriver {
 
   // Places the simulated robot (time and pose) without moving the wheels.
   void setTime(double time) { time_ = time; }
-  void setTruePose(const PathState& pose) { true_pose_ = pose; }
+  void setTruePose(const PathState& pose) {
+    true_pose_ = pose;
+    pose_compensation_ = PathState();
+  }
   // Makes the next read fail with `error` (fault injection for tests); empty: no fault.
   void injectReadFault(const std::string& error) { read_fault_ = error; }
 
@@ -60,10 +91,18 @@ class KinematicSimulator : public WheelDriver {
   double time_ = 0.0;
   double left_angle_ = 0.0;
   double right_angle_ = 0.0;
-  double left_velocity_ = 0.0;   // rad/s
+  double left_velocity_ = 0.0;  // rad/s
   double right_velocity_ = 0.0;
   PathState true_pose_;
-  WheelCommand command_;
+  // Rounding carried by the compensated sums of true_pose_ and of the joint angles.
+  PathState pose_compensation_;
+  double left_angle_compensation_ = 0.0;
+  double right_angle_compensation_ = 0.0;
+  WheelCommand command_;  // profile sorted by start, without zero-length segments
+  // The set-point before the first segment of command_.profile: the one in force at the write.
+  double before_left_ = 0.0;
+  double before_right_ = 0.0;
+  std::normal_distribution<double> slip_distribution_{0.0, 1.0};
 };
 
 }  // namespace core

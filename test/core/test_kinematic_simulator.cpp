@@ -1,0 +1,579 @@
+// Unit tests of the kinematic simulator. Every expected value is derived by hand (closed forms
+// written here) or, for a trochoid's x and y, by a reference quadrature written here; never by the
+// code under test.
+#include "yamabico_leg/core/kinematic_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace yamabico_leg {
+namespace core {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTread = 0.5;   // m
+constexpr double kRadius = 0.1;  // m
+constexpr double kTight = 1e-12;
+// x and y of curved motion (the contract asks 1e-9 m over 10 s; the simulator reaches ~1e-14).
+constexpr double kPose = 1e-12;
+
+// Reference for x and y: composite 5-point Gauss-Legendre of v(t) (cos, sin) theta(t) over
+// [0, duration], with v and theta given in closed form by the test.
+void referenceXY(const std::function<double(double)>& v, const std::function<double(double)>& theta,
+                 double duration, int panels, double* x, double* y) {
+  static const double kNodes[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                   0.5384693101056831, 0.9061798459386640};
+  static const double kWeights[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                     0.4786286704993665, 0.2369268850561891};
+  *x = 0.0;
+  *y = 0.0;
+  const double h = duration / panels;
+  for (int i = 0; i < panels; ++i) {
+    const double mid = (i + 0.5) * h;
+    for (int k = 0; k < 5; ++k) {
+      const double t = mid + 0.5 * h * kNodes[k];
+      *x += 0.5 * h * kWeights[k] * v(t) * std::cos(theta(t));
+      *y += 0.5 * h * kWeights[k] * v(t) * std::sin(theta(t));
+    }
+  }
+}
+
+class KinematicSimulatorTest : public ::testing::Test {
+ protected:
+  static WheelCommand hold(double left, double right) {
+    WheelCommand command;
+    command.left_velocity = left;
+    command.right_velocity = right;
+    return command;
+  }
+  static WheelSegment segment(double start, double duration, double left, double right,
+                              double left_acceleration, double right_acceleration) {
+    WheelSegment s;
+    s.start = start;
+    s.duration = duration;
+    s.left_velocity = left;
+    s.right_velocity = right;
+    s.left_acceleration = left_acceleration;
+    s.right_acceleration = right_acceleration;
+    return s;
+  }
+  static void write(KinematicSimulator* sim, const WheelCommand& command) {
+    std::string error;
+    ASSERT_TRUE(sim->write(command, &error)) << error;
+  }
+  static WheelReading read(KinematicSimulator* sim, double time) {
+    WheelReading reading;
+    std::string error;
+    EXPECT_TRUE(sim->read(time, &reading, &error)) << error;
+    return reading;
+  }
+  // Reads at `rate` Hz from the simulator's time up to `end`, calling `check` after each read.
+  static void readAtRate(KinematicSimulator* sim, double end, double rate,
+                         const std::function<void(const WheelReading&)>& check = {}) {
+    const double start = sim->time();
+    const int steps = static_cast<int>(std::lround((end - start) * rate));
+    for (int k = 1; k <= steps; ++k) {
+      const WheelReading reading = read(sim, k == steps ? end : start + k / rate);
+      if (check) check(reading);
+    }
+  }
+};
+
+TEST_F(KinematicSimulatorTest, IdealStraightLineAnglesAndPose) {
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(5.0, 5.0));
+  readAtRate(&sim, 2.0, 100.0, [](const WheelReading& r) {
+    EXPECT_NEAR(r.left_angle, 5.0 * r.time, kTight);
+    EXPECT_NEAR(r.right_angle, 5.0 * r.time, kTight);
+    EXPECT_DOUBLE_EQ(r.left_velocity, 5.0);
+    EXPECT_DOUBLE_EQ(r.right_velocity, 5.0);
+  });
+  EXPECT_DOUBLE_EQ(sim.time(), 2.0);
+  // 5 rad/s * 0.1 m = 0.5 m/s for 2 s.
+  EXPECT_NEAR(sim.truePose().x, 1.0, kTight);
+  EXPECT_NEAR(sim.truePose().y, 0.0, kTight);
+  EXPECT_NEAR(sim.truePose().theta, 0.0, kTight);
+  EXPECT_NEAR(sim.truePose().s, 1.0, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, IdealConstantSpeedsFollowACircleArc) {
+  // vl = 0.4 m/s, vr = 0.6 m/s: v = 0.5 m/s, omega = 0.2 / 0.5 = 0.4 rad/s, r = 1.25 m.
+  KinematicSimulator left_turn(kTread, kRadius);
+  write(&left_turn, hold(4.0, 6.0));
+  readAtRate(&left_turn, 3.0, 100.0);
+  const double theta = 1.2;
+  EXPECT_NEAR(left_turn.truePose().theta, theta, kTight);
+  EXPECT_NEAR(left_turn.truePose().x, 1.25 * std::sin(theta), kTight);
+  EXPECT_NEAR(left_turn.truePose().y, 1.25 * (1.0 - std::cos(theta)), kTight);
+  EXPECT_NEAR(left_turn.truePose().s, 1.5, kTight);
+  EXPECT_NEAR(left_turn.leftAngle(), 12.0, kTight);
+  EXPECT_NEAR(left_turn.rightAngle(), 18.0, kTight);
+
+  // Mirrored: the left wheel faster turns right (clockwise, y < 0).
+  KinematicSimulator right_turn(kTread, kRadius);
+  write(&right_turn, hold(6.0, 4.0));
+  readAtRate(&right_turn, 3.0, 100.0);
+  EXPECT_NEAR(right_turn.truePose().theta, -theta, kTight);
+  EXPECT_NEAR(right_turn.truePose().x, 1.25 * std::sin(theta), kTight);
+  EXPECT_NEAR(right_turn.truePose().y, -1.25 * (1.0 - std::cos(theta)), kTight);
+}
+
+TEST_F(KinematicSimulatorTest, IdealSpinChangesOnlyTheta) {
+  // vr = -vl = 0.3 m/s: omega = 0.6 / 0.5 = 1.2 rad/s; 10 s is 12 rad (DD is continuous).
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(-3.0, 3.0));
+  readAtRate(&sim, 10.0, 100.0);
+  EXPECT_NEAR(sim.truePose().theta, 12.0, kTight);
+  EXPECT_NEAR(sim.truePose().x, 0.0, 1e-15);
+  EXPECT_NEAR(sim.truePose().y, 0.0, 1e-15);
+  EXPECT_NEAR(sim.truePose().s, 0.0, 1e-15);
+  EXPECT_NEAR(sim.leftAngle(), -30.0, kTight);
+  EXPECT_NEAR(sim.rightAngle(), 30.0, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, LinearAccelerationSegmentAngleIsTheIntegral) {
+  // left: 1 + 0.5 t, angle t + 0.25 t^2; right: 2 - 0.25 t, angle 2 t - 0.125 t^2.
+  KinematicSimulator sim(kTread, kRadius);
+  WheelCommand command = hold(2.0, 1.5);
+  command.profile.push_back(segment(0.0, 2.0, 1.0, 2.0, 0.5, -0.25));
+  write(&sim, command);
+  readAtRate(&sim, 2.0, 100.0, [](const WheelReading& r) {
+    const double t = r.time;
+    EXPECT_NEAR(r.left_angle, t + 0.25 * t * t, kTight);
+    EXPECT_NEAR(r.right_angle, 2.0 * t - 0.125 * t * t, kTight);
+    EXPECT_NEAR(r.left_velocity, 1.0 + 0.5 * t, kTight);
+    EXPECT_NEAR(r.right_velocity, 2.0 - 0.25 * t, kTight);
+  });
+  EXPECT_NEAR(sim.leftAngle(), 3.0, kTight);
+  EXPECT_NEAR(sim.rightAngle(), 3.5, kTight);
+  // theta = R (right - left) / tread, s = R (right + left) / 2.
+  EXPECT_NEAR(sim.truePose().theta, 0.1 * 0.5 / 0.5, kTight);
+  EXPECT_NEAR(sim.truePose().s, 0.1 * 6.5 / 2.0, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, EqualAccelerationsFollowTheClosedFormSpiral) {
+  // Both wheels +0.2 rad/s^2 from 2 and 4 rad/s: omega = 0.1 * 2 / 0.5 = 0.4 rad/s constant and
+  // v = 0.1 * (3 + 0.2 t) = v0 + b t. x = int (v0 + b t) cos(w t), y = int (v0 + b t) sin(w t).
+  KinematicSimulator sim(kTread, kRadius);
+  WheelCommand command = hold(4.0, 6.0);
+  command.profile.push_back(segment(0.0, 10.0, 2.0, 4.0, 0.2, 0.2));
+  write(&sim, command);
+  readAtRate(&sim, 10.0, 100.0);
+  const double v0 = 0.3, b = 0.02, w = 0.4, T = 10.0;
+  const double x =
+      v0 * std::sin(w * T) / w + b * (T * std::sin(w * T) / w + (std::cos(w * T) - 1.0) / (w * w));
+  const double y =
+      v0 * (1.0 - std::cos(w * T)) / w + b * (-T * std::cos(w * T) / w + std::sin(w * T) / (w * w));
+  EXPECT_NEAR(sim.truePose().x, x, kPose);
+  EXPECT_NEAR(sim.truePose().y, y, kPose);
+  EXPECT_NEAR(sim.truePose().theta, w * T, kTight);
+  EXPECT_NEAR(sim.truePose().s, v0 * T + 0.5 * b * T * T, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, TrochoidMatchesReferenceQuadrature) {
+  // left 1 + 0.4 t, right 3 - 0.1 t (rad/s) for 10 s: v = 0.2 + 0.015 t,
+  // omega = 0.4 - 0.1 t, theta = 0.4 t - 0.05 t^2.
+  const auto v = [](double t) { return 0.2 + 0.015 * t; };
+  const auto theta = [](double t) { return 0.4 * t - 0.05 * t * t; };
+  double x = 0.0, y = 0.0;
+  referenceXY(v, theta, 10.0, 4000, &x, &y);
+  const double s = 0.2 * 10.0 + 0.0075 * 100.0;
+
+  const WheelSegment whole = segment(0.0, 10.0, 1.0, 3.0, 0.4, -0.1);
+  WheelCommand command = hold(5.0, 2.0);
+  command.profile.push_back(whole);
+
+  KinematicSimulator at_100hz(kTread, kRadius);
+  write(&at_100hz, command);
+  readAtRate(&at_100hz, 10.0, 100.0);
+
+  KinematicSimulator one_read(kTread, kRadius);
+  write(&one_read, command);
+  read(&one_read, 10.0);
+
+  KinematicSimulator irregular(kTread, kRadius);
+  write(&irregular, command);
+  for (double t : {0.013, 0.5, 0.51, 2.7, 2.7000001, 6.0, 9.999, 10.0}) read(&irregular, t);
+
+  // As the engine drives it: one segment per 10 ms period, written after each read.
+  KinematicSimulator per_period(kTread, kRadius);
+  for (int k = 0; k < 1000; ++k) {
+    const double t0 = k * 0.01, t1 = (k + 1) * 0.01;
+    WheelCommand period = hold(whole.leftVelocityAt(t1), whole.rightVelocityAt(t1));
+    period.profile.push_back(
+        segment(t0, t1 - t0, whole.leftVelocityAt(t0), whole.rightVelocityAt(t0), 0.4, -0.1));
+    write(&per_period, period);
+    read(&per_period, t1);
+  }
+
+  for (const KinematicSimulator* sim : {&at_100hz, &one_read, &irregular, &per_period}) {
+    EXPECT_NEAR(sim->truePose().x, x, kPose);
+    EXPECT_NEAR(sim->truePose().y, y, kPose);
+    EXPECT_NEAR(sim->truePose().theta, theta(10.0), kTight);
+    EXPECT_NEAR(sim->truePose().s, s, kTight);
+    EXPECT_NEAR(sim->leftAngle(), 10.0 + 0.2 * 100.0, kTight);
+    EXPECT_NEAR(sim->rightAngle(), 30.0 - 0.05 * 100.0, kTight);
+  }
+}
+
+TEST_F(KinematicSimulatorTest, SeveralSegmentsWithBoundariesInsideReads) {
+  // Trapezoid: 0 -> 2 rad/s in 1 s, 2 s at 2 rad/s, 2 -> 0 in 1 s, then hold 0. Angle:
+  // t^2 (t < 1); 1 + 2 (t - 1) (t < 3); 5 + 2 u - u^2, u = t - 3 (t < 4); 6 after.
+  const auto angle = [](double t) {
+    if (t < 1.0) return t * t;
+    if (t < 3.0) return 1.0 + 2.0 * (t - 1.0);
+    if (t < 4.0) return 5.0 + 2.0 * (t - 3.0) - (t - 3.0) * (t - 3.0);
+    return 6.0;
+  };
+  const auto velocity = [](double t) {
+    if (t < 1.0) return 2.0 * t;
+    if (t < 3.0) return 2.0;
+    if (t < 4.0) return 2.0 - 2.0 * (t - 3.0);
+    return 0.0;
+  };
+  KinematicSimulator sim(kTread, kRadius);
+  WheelCommand command = hold(0.0, 0.0);
+  command.profile = {segment(0.0, 1.0, 0.0, 0.0, 2.0, 2.0), segment(1.0, 2.0, 2.0, 2.0, 0.0, 0.0),
+                     segment(3.0, 1.0, 2.0, 2.0, -2.0, -2.0)};
+  write(&sim, command);
+  readAtRate(&sim, 5.1, 1.0 / 0.3, [&](const WheelReading& r) {
+    EXPECT_NEAR(r.left_angle, angle(r.time), kTight) << "t = " << r.time;
+    EXPECT_NEAR(r.right_angle, angle(r.time), kTight) << "t = " << r.time;
+    EXPECT_NEAR(r.left_velocity, velocity(r.time), kTight) << "t = " << r.time;
+  });
+  EXPECT_NEAR(sim.truePose().x, 0.6, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, GapBetweenSegmentsHoldsTheEndVelocityAndOrderDoesNotMatter) {
+  // 0 -> 1 rad/s in [0, 1], a gap in [1, 2] (1 rad/s held), 3 rad/s in [2, 3], given out of order.
+  KinematicSimulator sim(kTread, kRadius);
+  WheelCommand command = hold(3.0, 3.0);
+  command.profile = {segment(2.0, 1.0, 3.0, 3.0, 0.0, 0.0), segment(0.0, 1.0, 0.0, 0.0, 1.0, 1.0),
+                     segment(0.5, 0.0, 9.0, 9.0, 0.0, 0.0)};  // zero length: ignored
+  write(&sim, command);
+  EXPECT_NEAR(read(&sim, 1.5).left_angle, 0.5 + 0.5, kTight);
+  EXPECT_NEAR(read(&sim, 3.0).right_angle, 0.5 + 1.0 + 3.0, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, PlacingTimeAndPoseDoesNotMoveTheWheels) {
+  KinematicSimulator sim(kTread, kRadius);
+  sim.setTime(100.0);
+  PathState start;
+  start.x = 1.0;
+  start.y = 2.0;
+  start.theta = kPi / 2.0;
+  start.s = 5.0;
+  sim.setTruePose(start);
+  EXPECT_DOUBLE_EQ(sim.leftAngle(), 0.0);
+  write(&sim, hold(5.0, 5.0));
+  const WheelReading r = read(&sim, 101.0);
+  EXPECT_DOUBLE_EQ(r.time, 101.0);
+  EXPECT_NEAR(r.left_angle, 5.0, kTight);
+  // 0.5 m along +y.
+  EXPECT_NEAR(sim.truePose().x, 1.0, kTight);
+  EXPECT_NEAR(sim.truePose().y, 2.5, kTight);
+  EXPECT_NEAR(sim.truePose().theta, kPi / 2.0, kTight);
+  EXPECT_NEAR(sim.truePose().s, 5.5, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, HoldsTheSetpointAfterTheProfileEnds) {
+  // 0 -> 2 (left) and 0 -> 4 (right) rad/s in 1 s, then hold 2 and 4.
+  KinematicSimulator sim(kTread, kRadius);
+  WheelCommand command = hold(2.0, 4.0);
+  command.profile.push_back(segment(0.0, 1.0, 0.0, 0.0, 2.0, 4.0));
+  write(&sim, command);
+  WheelReading r = read(&sim, 0.5);
+  EXPECT_NEAR(r.left_angle, 0.25, kTight);
+  EXPECT_NEAR(r.right_angle, 0.5, kTight);
+  r = read(&sim, 3.0);
+  EXPECT_NEAR(r.left_angle, 1.0 + 2.0 * 2.0, kTight);
+  EXPECT_NEAR(r.right_angle, 2.0 + 4.0 * 2.0, kTight);
+  EXPECT_DOUBLE_EQ(r.left_velocity, 2.0);
+  EXPECT_DOUBLE_EQ(r.right_velocity, 4.0);
+}
+
+TEST_F(KinematicSimulatorTest, HoldsThePreviousSetpointBeforeTheFirstSegment) {
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(1.0, 1.0));
+  read(&sim, 1.0);
+  // Written at t = 1, the profile starts at t = 2: 1 rad/s is held until then.
+  WheelCommand command = hold(3.0, 3.0);
+  command.profile.push_back(segment(2.0, 1.0, 3.0, 3.0, 0.0, 0.0));
+  write(&sim, command);
+  WheelReading r = read(&sim, 1.5);
+  EXPECT_NEAR(r.left_angle, 1.5, kTight);
+  EXPECT_DOUBLE_EQ(r.left_velocity, 1.0);
+  r = read(&sim, 4.0);
+  EXPECT_NEAR(r.left_angle, 1.0 + 1.0 + 3.0 + 3.0, kTight);
+  EXPECT_NEAR(r.right_angle, 8.0, kTight);
+  EXPECT_DOUBLE_EQ(r.right_velocity, 3.0);
+}
+
+TEST_F(KinematicSimulatorTest, ReadingAnEarlierTimeDoesNotGoBack) {
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(4.0, 6.0));
+  const WheelReading later = read(&sim, 2.0);
+  const PathState pose = sim.truePose();
+  const WheelReading earlier = read(&sim, 1.0);
+  EXPECT_DOUBLE_EQ(earlier.time, 2.0);
+  EXPECT_DOUBLE_EQ(earlier.left_angle, later.left_angle);
+  EXPECT_DOUBLE_EQ(earlier.right_angle, later.right_angle);
+  EXPECT_DOUBLE_EQ(sim.time(), 2.0);
+  EXPECT_DOUBLE_EQ(sim.truePose().x, pose.x);
+  EXPECT_DOUBLE_EQ(sim.truePose().theta, pose.theta);
+}
+
+TEST_F(KinematicSimulatorTest, FirstOrderLagStepResponse) {
+  // From rest, a step to 10 rad/s: w = 10 (1 - e^(-t/tau)), angle = 10 (t - tau (1 - e^(-t/tau))).
+  SimulatorOptions options;
+  options.motor_time_constant = 0.2;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(10.0, 10.0));
+  readAtRate(&sim, 2.0, 100.0, [](const WheelReading& r) {
+    const double decay = std::exp(-r.time / 0.2);
+    EXPECT_NEAR(r.left_velocity, 10.0 * (1.0 - decay), kTight);
+    EXPECT_NEAR(r.right_velocity, 10.0 * (1.0 - decay), kTight);
+    EXPECT_NEAR(r.left_angle, 10.0 * (r.time - 0.2 * (1.0 - decay)), kTight);
+  });
+  const double angle = 10.0 * (2.0 - 0.2 * (1.0 - std::exp(-10.0)));
+  EXPECT_NEAR(sim.truePose().x, 0.1 * angle, kTight);
+  EXPECT_NEAR(sim.truePose().y, 0.0, kTight);
+  EXPECT_NEAR(sim.truePose().s, 0.1 * angle, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, FirstOrderLagRampResponse) {
+  // Set-point 3 t for 1 s from rest, then 3: on the ramp w = 3 (t - tau + tau e^(-t/tau)) and
+  // angle = 3 (t^2 / 2 - tau t + tau^2 (1 - e^(-t/tau))); after it w = 3 + (w1 - 3) e^(-(t-1)/tau).
+  const double tau = 0.1;
+  SimulatorOptions options;
+  options.motor_time_constant = tau;
+  KinematicSimulator sim(kTread, kRadius, options);
+  WheelCommand command = hold(3.0, 3.0);
+  command.profile.push_back(segment(0.0, 1.0, 0.0, 0.0, 3.0, 3.0));
+  write(&sim, command);
+  readAtRate(&sim, 1.0, 100.0, [&](const WheelReading& r) {
+    const double t = r.time;
+    EXPECT_NEAR(r.left_velocity, 3.0 * (t - tau + tau * std::exp(-t / tau)), kTight);
+    EXPECT_NEAR(r.left_angle,
+                3.0 * (t * t / 2.0 - tau * t + tau * tau * (1.0 - std::exp(-t / tau))), kTight);
+  });
+  const double w1 = 3.0 * (1.0 - tau + tau * std::exp(-1.0 / tau));
+  const double angle1 = 3.0 * (0.5 - tau + tau * tau * (1.0 - std::exp(-1.0 / tau)));
+  const WheelReading r = read(&sim, 2.0);
+  EXPECT_NEAR(r.right_velocity, 3.0 + (w1 - 3.0) * std::exp(-1.0 / tau), kTight);
+  // int_0^1 3 + (w1 - 3) e^(-u/tau) du = 3 + (w1 - 3) tau (1 - e^(-1/tau)).
+  EXPECT_NEAR(r.right_angle, angle1 + 3.0 + (w1 - 3.0) * tau * (1.0 - std::exp(-1.0 / tau)),
+              kTight);
+}
+
+TEST_F(KinematicSimulatorTest, FirstOrderLagTurnPoseMatchesReferenceQuadrature) {
+  // From rest, steps to 2 (left) and 6 (right) rad/s with tau = 0.15 s.
+  const double tau = 0.15;
+  SimulatorOptions options;
+  options.motor_time_constant = tau;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(2.0, 6.0));
+  readAtRate(&sim, 5.0, 100.0);
+  const auto w = [tau](double sp, double t) { return sp * (1.0 - std::exp(-t / tau)); };
+  const auto phi = [tau](double sp, double t) {
+    return sp * (t - tau * (1.0 - std::exp(-t / tau)));
+  };
+  const auto v = [&](double t) { return 0.1 * (w(2.0, t) + w(6.0, t)) / 2.0; };
+  const auto theta = [&](double t) { return 0.1 * (phi(6.0, t) - phi(2.0, t)) / kTread; };
+  double x = 0.0, y = 0.0;
+  referenceXY(v, theta, 5.0, 4000, &x, &y);
+  EXPECT_NEAR(sim.truePose().x, x, kPose);
+  EXPECT_NEAR(sim.truePose().y, y, kPose);
+  EXPECT_NEAR(sim.truePose().theta, theta(5.0), kTight);
+}
+
+TEST_F(KinematicSimulatorTest, EncoderQuantisationFloorsTheAngle) {
+  SimulatorOptions options;
+  options.encoder_ticks_per_rev = 100;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(1.0, -1.0));
+  const WheelReading r = read(&sim, 1.0);
+  // 1 rad is 15.9 ticks of 2 pi / 100: floor 15; -1 rad is -15.9 ticks: floor -16.
+  const double tick = 2.0 * kPi / 100.0;
+  EXPECT_NEAR(r.left_angle, 15.0 * tick, kTight);
+  EXPECT_NEAR(r.right_angle, -16.0 * tick, kTight);
+  // The speed report and the true joint angles are not quantised.
+  EXPECT_DOUBLE_EQ(r.left_velocity, 1.0);
+  EXPECT_DOUBLE_EQ(r.right_velocity, -1.0);
+  EXPECT_NEAR(sim.leftAngle(), 1.0, kTight);
+  EXPECT_NEAR(sim.rightAngle(), -1.0, kTight);
+  // The truth is the exact motion.
+  EXPECT_NEAR(sim.truePose().theta, 0.1 * (-1.0 - 1.0) / kTread, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, RadiusErrorChangesTheTruthNotTheEncoders) {
+  SimulatorOptions options;
+  options.left_radius_error = 0.02;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(10.0, 10.0));
+  const WheelReading r = read(&sim, 2.0);
+  EXPECT_NEAR(r.left_angle, 20.0, kTight);
+  EXPECT_NEAR(r.right_angle, 20.0, kTight);
+  // True ground speeds: left 0.102 * 10 = 1.02 m/s, right 1.0 m/s: v = 1.01 m/s,
+  // omega = (1.0 - 1.02) / 0.5 = -0.04 rad/s: a slight right turn the encoders do not see.
+  const double v = 1.01, w = -0.04, T = 2.0;
+  EXPECT_NEAR(sim.truePose().theta, w * T, kTight);
+  EXPECT_NEAR(sim.truePose().x, v / w * std::sin(w * T), kTight);
+  EXPECT_NEAR(sim.truePose().y, v / w * (1.0 - std::cos(w * T)), kTight);
+  EXPECT_NEAR(sim.truePose().s, v * T, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, SlipNoiseIsReproducibleWithTheSameSeed) {
+  const auto run = [&](double slip, uint32_t seed, std::vector<WheelReading>* readings) {
+    SimulatorOptions options;
+    options.slip_noise = slip;
+    options.seed = seed;
+    KinematicSimulator sim(kTread, kRadius, options);
+    WheelCommand command = hold(4.0, 6.0);
+    command.profile.push_back(segment(0.0, 1.0, 0.0, 0.0, 4.0, 6.0));
+    write(&sim, command);
+    readAtRate(&sim, 3.0, 100.0, [&](const WheelReading& r) { readings->push_back(r); });
+    return sim.truePose();
+  };
+  std::vector<WheelReading> ideal_readings, first_readings, second_readings, other_readings;
+  const PathState ideal = run(0.0, 7, &ideal_readings);
+  const PathState first = run(0.05, 7, &first_readings);
+  const PathState second = run(0.05, 7, &second_readings);
+  const PathState other = run(0.05, 8, &other_readings);
+
+  EXPECT_EQ(first.x, second.x);
+  EXPECT_EQ(first.y, second.y);
+  EXPECT_EQ(first.theta, second.theta);
+  EXPECT_EQ(first.s, second.s);
+  EXPECT_GT(std::abs(first.x - other.x) + std::abs(first.y - other.y), 1e-6);
+  EXPECT_GT(std::abs(first.x - ideal.x) + std::abs(first.y - ideal.y), 1e-6);
+  // The encoders never see the slip.
+  ASSERT_EQ(first_readings.size(), ideal_readings.size());
+  ASSERT_EQ(other_readings.size(), ideal_readings.size());
+  for (size_t i = 0; i < ideal_readings.size(); ++i) {
+    EXPECT_EQ(first_readings[i].left_angle, ideal_readings[i].left_angle);
+    EXPECT_EQ(other_readings[i].right_angle, ideal_readings[i].right_angle);
+    EXPECT_EQ(first_readings[i].right_velocity, ideal_readings[i].right_velocity);
+  }
+}
+
+TEST_F(KinematicSimulatorTest, SlipFactorsAreDrawnLeftThenRightOncePerReadInterval) {
+  const double sigma = 0.1;
+  SimulatorOptions options;
+  options.slip_noise = sigma;
+  options.seed = 42;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(10.0, 10.0));
+  std::mt19937 rng(42);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  // Each interval moves both joints by 10 rad: ground travel 1 m times the wheel's factor.
+  double s = 0.0, theta = 0.0;
+  for (double t : {1.0, 2.0, 2.0, 3.0}) {  // the repeated 2.0 is an empty interval: no draw
+    if (t > sim.time()) {
+      const double left = 1.0 + sigma * normal(rng);
+      const double right = 1.0 + sigma * normal(rng);
+      s += (left + right) / 2.0;
+      theta += (right - left) / kTread;
+    }
+    read(&sim, t);
+    EXPECT_NEAR(sim.truePose().s, s, kTight);
+    EXPECT_NEAR(sim.truePose().theta, theta, kTight);
+  }
+}
+
+TEST_F(KinematicSimulatorTest, ReadFaultInjectionFailsOnce) {
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(1.0, 1.0));
+  sim.injectReadFault("encoder timeout");
+  WheelReading reading;
+  reading.time = -7.0;
+  std::string error;
+  EXPECT_FALSE(sim.read(1.0, &reading, &error));
+  EXPECT_EQ(error, "encoder timeout");
+  EXPECT_DOUBLE_EQ(reading.time, -7.0);  // untouched
+  EXPECT_DOUBLE_EQ(sim.time(), 1.0);     // the wheels kept moving
+  error.clear();
+  EXPECT_TRUE(sim.read(1.5, &reading, &error));
+  EXPECT_EQ(error, "");
+  EXPECT_DOUBLE_EQ(reading.time, 1.5);
+  EXPECT_NEAR(reading.left_angle, 1.5, kTight);
+
+  EXPECT_FALSE(sim.read(std::nan(""), &reading, &error));
+  EXPECT_EQ(error, "read time must be finite, got nan");
+}
+
+TEST_F(KinematicSimulatorTest, ValidateNamesTheOptionAndValue) {
+  EXPECT_EQ(SimulatorOptions().validate(), "");
+  const auto message = [](const std::function<void(SimulatorOptions*)>& change) {
+    SimulatorOptions options;
+    change(&options);
+    return options.validate();
+  };
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->motor_time_constant = -1.0; }),
+            "motor_time_constant must be >= 0, got -1");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->motor_time_constant = INFINITY; }),
+            "motor_time_constant must be finite, got inf");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->encoder_ticks_per_rev = -5; }),
+            "encoder_ticks_per_rev must be >= 0, got -5");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->left_radius_error = -1.0; }),
+            "left_radius_error must be > -1, got -1");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->right_radius_error = NAN; }),
+            "right_radius_error must be > -1, got nan");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->slip_noise = -0.5; }),
+            "slip_noise must be >= 0, got -0.5");
+  EXPECT_EQ(message([](SimulatorOptions* o) {
+              o->motor_time_constant = 0.05;
+              o->encoder_ticks_per_rev = 4096;
+              o->left_radius_error = -0.01;
+              o->right_radius_error = 0.01;
+              o->slip_noise = 0.02;
+            }),
+            "");
+
+  SimulatorOptions bad;
+  bad.motor_time_constant = -1.0;
+  try {
+    KinematicSimulator sim(kTread, kRadius, bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "motor_time_constant must be >= 0, got -1");
+  }
+  EXPECT_THROW(KinematicSimulator(0.0, kRadius), std::invalid_argument);
+  EXPECT_THROW(KinematicSimulator(kTread, -0.1), std::invalid_argument);
+}
+
+TEST_F(KinematicSimulatorTest, WriteRejectsAnInvalidCommandAndKeepsThePreviousOne) {
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(2.0, 2.0));
+  std::string error;
+  EXPECT_FALSE(sim.write(hold(NAN, 1.0), &error));
+  EXPECT_NE(error.find("finite"), std::string::npos) << error;
+  WheelCommand negative = hold(1.0, 1.0);
+  negative.profile.push_back(segment(0.0, -1.0, 1.0, 1.0, 0.0, 0.0));
+  error.clear();
+  EXPECT_FALSE(sim.write(negative, &error));
+  EXPECT_NE(error.find("negative duration"), std::string::npos) << error;
+  const WheelReading r = read(&sim, 1.0);
+  EXPECT_NEAR(r.left_angle, 2.0, kTight);
+}
+
+TEST_F(KinematicSimulatorTest, LongCircleRunStaysOnTheClosedForm) {
+  // 600 s at 100 Hz around the 1.25 m circle: theta = 0.4 * 600 = 240 rad.
+  KinematicSimulator sim(kTread, kRadius);
+  write(&sim, hold(4.0, 6.0));
+  readAtRate(&sim, 600.0, 100.0);
+  EXPECT_NEAR(sim.truePose().theta, 240.0, kPose);
+  EXPECT_NEAR(sim.truePose().x, 1.25 * std::sin(240.0), kPose);
+  EXPECT_NEAR(sim.truePose().y, 1.25 * (1.0 - std::cos(240.0)), kPose);
+  EXPECT_NEAR(sim.truePose().s, 300.0, kPose);
+}
+
+}  // namespace
+}  // namespace core
+}  // namespace yamabico_leg
