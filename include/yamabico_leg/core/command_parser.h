@@ -14,6 +14,8 @@ namespace core {
 
 // Longest accepted text (SPEC 3.1).
 constexpr std::size_t kMaxCommandTextBytes = 64 * 1024;
+// Deepest nesting of parentheses and unary signs in one value; deeper is an error (not a crash).
+constexpr int kMaxExpressionDepth = 64;
 
 // 1-based line and column (columns count bytes) of the first character of a token.
 struct SourceLocation {

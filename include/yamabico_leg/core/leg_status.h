@@ -33,6 +33,10 @@ bool isUpdatable(Variable variable);
 Quantity quantityOf(Variable variable);
 Quantity quantityOf(Interval interval);
 
+// Shortest decimal text (C locale, at most 17 significant digits) that reads back as exactly
+// `value`: "0.3", "1.5707963267948966", "-2", "1e-05"; "nan", "inf", "-inf" when not finite.
+std::string formatNumber(double value);
+
 // |VR - VL| at or below this is "moving straight" (SPEC 2).
 constexpr double kStraightTolerance = 1e-9;
 

@@ -2,6 +2,7 @@
 // (executed at once, bypassing it).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <variant>
@@ -39,9 +40,28 @@ struct MotionCommand {
   std::string describe() const;
 };
 
+// A problem found by checkMotionCommand / checkControlCommand, with the part of the command it is
+// about, so that the parser can point at the offending text.
+struct CommandIssue {
+  enum class Part {
+    kRadius,     // MotionCommand::radius
+    kSpeed,      // MotionCommand::speed
+    kCondition,  // MotionCommand::until[condition]
+    kStop,       // MotionCommand::stop
+    kVariable,   // ControlCommand::variable / interval
+    kValue,      // ControlCommand::value
+  };
+  Part part = Part::kValue;
+  std::size_t condition = 0;  // kCondition: index into MotionCommand::until
+  std::string message;        // what and why: "turn radius must not be 0 (...)"
+  std::string expected;       // what would have been accepted: "a non-zero radius"
+};
+
 // Checks what the grammar cannot: finite numbers, turn radius != 0, `and stop` allowed (SPEC 3.1,
 // 4.6). Returns an error message, or nothing when the command is valid.
 std::optional<std::string> validateMotionCommand(const MotionCommand& command);
+// The same check, telling which part is wrong. validateMotionCommand returns its message.
+std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command);
 
 struct ControlCommand {
   enum class Kind { kGet, kUpdate, kSet, kReset, kTerminate, kCancel };
@@ -55,6 +75,8 @@ struct ControlCommand {
 
 // Checks an update/set value (finite; interval > 0; update only on XX YY DD SS).
 std::optional<std::string> validateControlCommand(const ControlCommand& command);
+// The same check, telling which part is wrong. validateControlCommand returns its message.
+std::optional<CommandIssue> checkControlCommand(const ControlCommand& command);
 
 using Command = std::variant<MotionCommand, ControlCommand>;
 
