@@ -16,5 +16,30 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
 
+  <!-- ROS interface (SPEC 5): leg_node, its messages and services, the driver plugins. -->
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>urdf</depend>
+  <depend>pluginlib</depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rviz</exec_depend>
+
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
+
+  <export>
+    <yamabico_leg plugin="${prefix}/wheel_driver_plugins.xml"/>
+  </export>
 </package>

@@ -1,0 +1,39 @@
+# yamabico_leg parameters: the defaults of leg_node (load them into its private namespace, e.g.
+# <rosparam command="load" file="$(find yamabico_leg)/config/default.yaml"/> inside the <node>
+# tag) and of the offline tool leg_plan (--config FILE, --set NAME=VALUE).
+#
+# The keys are flat (ROS private parameters ~tread, ~acceleration, ...). The options of the
+# simulated driver are the one exception: they belong to the driver plugin, so they live in its
+# own sub-namespace ~simulator/ (the pluginlib convention, like costmap layers or ros_control
+# hardware). leg_plan names them simulator.NAME (or simulator/NAME) in --set and in messages.
+# SI units everywhere (REP-103): metres, seconds, radians, m/s.
+
+# --- Geometry and limits of the leg (leg_node and leg_plan) ---------------------------------------
+tread: 0.36             # m, distance between the two wheel contact points (the paper's dt = tread/2)
+wheel_radius: 0.05      # m, nominal wheel radius (leg_node may read it from robot_description)
+max_wheel_speed: 1.0    # m/s, wheel surface speed limit; larger targets are scaled down together
+acceleration: 0.5       # m/s^2, wheel surface acceleration in transient states (paper 2.2.1 (4))
+transient: synchronized # synchronized: both wheels arrive together, the larger change uses
+                        #   `acceleration`; independent: each wheel uses `acceleration`
+control_rate: 100.0     # Hz, control period = 1 / control_rate (leg_plan --rate overrides it)
+fifo_capacity: 1024     # motion commands (the executing one and those waiting); larger: rejected
+
+# --- ROS interface (leg_node only; leg_plan knows and ignores them) -------------------------------
+odom_rate: 50.0                   # Hz, nav_msgs/Odometry on `odom` (and tf)
+status_rate: 20.0                 # Hz, yamabico_leg/LegStatus on `leg/status`
+odom_frame: odom                  # frame id of odometry (REP-105)
+base_frame: base_link             # child frame id of odometry (REP-105)
+publish_tf: true                  # bool, broadcast odom_frame -> base_frame
+left_wheel_joint: left_wheel_joint    # URDF joint name, for sensor_msgs/JointState
+right_wheel_joint: right_wheel_joint  # URDF joint name, for sensor_msgs/JointState
+driver: yamabico_leg/KinematicSimulator  # pluginlib class of the yamabico_leg::WheelDriver
+
+# --- Options of the yamabico_leg/KinematicSimulator driver (SPEC 6) -------------------------------
+# All zero: the ideal base (wheels follow the set-point profile exactly, exact encoders).
+simulator:
+  motor_time_constant: 0.0  # s, first-order lag of each wheel's velocity; 0: none
+  encoder_ticks_per_rev: 0  # ticks per wheel revolution (integer); 0: exact angles
+  left_radius_error: 0.0    # relative (unitless): true radius = wheel_radius * (1 + error)
+  right_radius_error: 0.0   # relative (unitless), same for the right wheel
+  slip_noise: 0.0           # relative (unitless) std. dev. of each wheel's slip per read; 0: none
+  seed: 1                   # integer, seed of the slip noise generator

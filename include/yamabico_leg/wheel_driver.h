@@ -1,0 +1,54 @@
+// The pluginlib base class of the leg's wheel drivers (SPEC 5, "Hardware"): the core's ROS-free
+// read / write interface plus a ROS initialisation. leg_node loads the class named by ~driver,
+// calls init() once, then read() and write() from its control thread only.
+//
+// Times handed to read() are "engine seconds": seconds after timeOrigin(), the ROS time at which
+// the node's control loop started (wall time, or simulated time with use_sim_time).
+#pragma once
+
+#include <string>
+
+#include <ros/node_handle.h>
+#include <ros/time.h>
+
+#include "yamabico_leg/core/leg_parameters.h"
+#include "yamabico_leg/core/wheel_driver.h"
+
+namespace yamabico_leg {
+
+class WheelDriver : public core::WheelDriver {
+ public:
+  ~WheelDriver() override = default;
+
+  // The sub-namespace of the node's private namespace that holds this driver's own parameters
+  // (the pluginlib convention, as for costmap layers): KinematicSimulator "simulator",
+  // JointTopicDriver "joint_topic_driver". Empty: the private namespace itself.
+  virtual std::string parameterNamespace() const { return ""; }
+
+  // Called once, before the first read. `nh` is the node's namespace (topics), `driver_nh` the
+  // driver's parameter namespace (~ + parameterNamespace()). `parameters` is the leg
+  // geometry (tread and wheel radius) and limits the node uses. False and `error` on failure:
+  // the node then exits with that error.
+  virtual bool init(ros::NodeHandle& nh, ros::NodeHandle& driver_nh,
+                    const core::LegParameters& parameters, std::string* error) = 0;
+
+  // True when the base itself publishes joint_states for the wheel joints (leg_node then does
+  // not, so that robot_state_publisher does not get two sources).
+  virtual bool providesJointStates() const { return false; }
+
+  // The ROS time of engine time 0 (set by the node before init()).
+  void setTimeOrigin(const ros::Time& origin) { time_origin_ = origin; }
+  const ros::Time& timeOrigin() const { return time_origin_; }
+  ros::Time toRosTime(double engine_time) const {
+    return time_origin_ + ros::Duration(engine_time);
+  }
+  double toEngineTime(const ros::Time& time) const { return (time - time_origin_).toSec(); }
+
+ protected:
+  WheelDriver() = default;
+
+ private:
+  ros::Time time_origin_;
+};
+
+}  // namespace yamabico_leg

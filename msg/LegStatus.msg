@@ -1,0 +1,16 @@
+# The leg status of the paper's Table 1 (SPEC 2), in SI units and REP-103 axes, in the odom frame.
+Header header
+float64 xx    # m, position of the robot's centre
+float64 yy    # m
+float64 dd    # rad, direction, continuous (unwrapped: two counter-clockwise spins give 4 pi)
+float64 ss    # m, signed arc length travelled by the centre
+float64 xxo   # m, XX - x0, against the latest command that latched x0
+float64 yyo   # m
+float64 ddo   # rad
+float64 sso   # m
+float64 vr    # m/s, right wheel surface speed, positive forward
+float64 vl    # m/s, left wheel surface speed
+bool str      # moving straight: |VR - VL| <= 1e-9 m/s
+bool cns      # constant speed: both wheels at their target speeds
+uint32 command_id  # the executing motion command, 0 when idle
+uint32 queued      # motion commands waiting behind it

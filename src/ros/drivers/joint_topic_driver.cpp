@@ -1,0 +1,138 @@
+// Plugin yamabico_leg/JointTopicDriver: drives any base whose wheels take std_msgs/Float64
+// velocity commands (rad/s) and report sensor_msgs/JointState, as ros_control's
+// velocity_controllers/JointVelocityController with joint_state_controller, or a Gazebo plugin, do.
+// Parameters in the node's ~joint_topic_driver/ namespace (topics relative to the node's namespace):
+//   left_command_topic  (default left_wheel_velocity_controller/command)
+//   right_command_topic (default right_wheel_velocity_controller/command)
+//   joint_states_topic  (default joint_states)
+//   joint_states_timeout (s, default 0.25): a wheel whose last JointState is older fails the read
+// The joint names are the node's ~left_wheel_joint and ~right_wheel_joint.
+// Without velocities in the JointState, the velocity is the difference of successive positions.
+#include <cmath>
+#include <mutex>
+
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/Float64.h>
+
+#include "yamabico_leg/wheel_driver.h"
+
+namespace yamabico_leg {
+
+class JointTopicDriver : public WheelDriver {
+ public:
+  std::string parameterNamespace() const override { return "joint_topic_driver"; }
+
+  bool init(ros::NodeHandle& nh, ros::NodeHandle& driver_nh,
+            const core::LegParameters& /*parameters*/, std::string* error) override {
+    ros::NodeHandle node_private_nh("~");
+    node_private_nh.param<std::string>("left_wheel_joint", left_.name, "left_wheel_joint");
+    node_private_nh.param<std::string>("right_wheel_joint", right_.name, "right_wheel_joint");
+    std::string left_topic, right_topic, states_topic;
+    driver_nh.param<std::string>("left_command_topic", left_topic,
+                                 "left_wheel_velocity_controller/command");
+    driver_nh.param<std::string>("right_command_topic", right_topic,
+                                 "right_wheel_velocity_controller/command");
+    driver_nh.param<std::string>("joint_states_topic", states_topic, "joint_states");
+    driver_nh.param("joint_states_timeout", timeout_, 0.25);
+    if (!(timeout_ > 0.0)) {
+      *error = "JointTopicDriver: ~joint_states_timeout must be > 0, got " +
+               std::to_string(timeout_);
+      return false;
+    }
+    if (left_.name == right_.name) {
+      *error = "JointTopicDriver: the two wheel joints have the same name '" + left_.name + "'";
+      return false;
+    }
+    left_publisher_ = nh.advertise<std_msgs::Float64>(left_topic, 10);
+    right_publisher_ = nh.advertise<std_msgs::Float64>(right_topic, 10);
+    subscriber_ = nh.subscribe(states_topic, 100, &JointTopicDriver::jointStates, this,
+                               ros::TransportHints().tcpNoDelay());
+    ROS_INFO("JointTopicDriver: commands on %s and %s, joint states from %s (joints %s, %s), "
+             "timeout %.3f s",
+             left_publisher_.getTopic().c_str(), right_publisher_.getTopic().c_str(),
+             subscriber_.getTopic().c_str(), left_.name.c_str(), right_.name.c_str(), timeout_);
+    return true;
+  }
+
+  bool providesJointStates() const override { return true; }
+
+  bool read(double time, core::WheelReading* reading, std::string* error) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = ros::Time::now();
+    for (const Wheel* wheel : {&left_, &right_}) {
+      if (!wheel->received) {
+        *error = "JointTopicDriver: no JointState for joint '" + wheel->name + "' yet on " +
+                 subscriber_.getTopic();
+        return false;
+      }
+      const double age = (now - wheel->receipt).toSec();
+      if (age > timeout_) {
+        *error = "JointTopicDriver: joint state of '" + wheel->name + "' is stale (" +
+                 std::to_string(age) + " s old, timeout " + std::to_string(timeout_) + " s)";
+        return false;
+      }
+    }
+    reading->time = time;
+    reading->left_angle = left_.position;
+    reading->right_angle = right_.position;
+    reading->left_velocity = left_.velocity;
+    reading->right_velocity = right_.velocity;
+    return true;
+  }
+
+  bool write(const core::WheelCommand& command, std::string* error) override {
+    if (!std::isfinite(command.left_velocity) || !std::isfinite(command.right_velocity)) {
+      *error = "JointTopicDriver: non-finite set-point";
+      return false;
+    }
+    std_msgs::Float64 left, right;
+    left.data = command.left_velocity;
+    right.data = command.right_velocity;
+    left_publisher_.publish(left);
+    right_publisher_.publish(right);
+    return true;
+  }
+
+ private:
+  struct Wheel {
+    std::string name;
+    bool received = false;
+    ros::Time receipt;  // ros::Time::now() when the last message arrived
+    ros::Time stamp;    // its header stamp (receipt when zero)
+    double position = 0.0;
+    double velocity = 0.0;
+  };
+
+  void jointStates(const sensor_msgs::JointState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = ros::Time::now();
+    for (std::size_t i = 0; i < msg->name.size(); ++i) {
+      Wheel* wheel = msg->name[i] == left_.name    ? &left_
+                     : msg->name[i] == right_.name ? &right_
+                                                   : nullptr;
+      if (!wheel || i >= msg->position.size()) continue;
+      const ros::Time stamp = msg->header.stamp.isZero() ? now : msg->header.stamp;
+      if (i < msg->velocity.size()) {
+        wheel->velocity = msg->velocity[i];
+      } else if (wheel->received && stamp > wheel->stamp) {
+        wheel->velocity = (msg->position[i] - wheel->position) / (stamp - wheel->stamp).toSec();
+      }
+      wheel->position = msg->position[i];
+      wheel->stamp = stamp;
+      wheel->receipt = now;
+      wheel->received = true;
+    }
+  }
+
+  std::mutex mutex_;
+  Wheel left_, right_;
+  double timeout_ = 0.25;
+  ros::Publisher left_publisher_, right_publisher_;
+  ros::Subscriber subscriber_;
+};
+
+}  // namespace yamabico_leg
+
+PLUGINLIB_EXPORT_CLASS(yamabico_leg::JointTopicDriver, yamabico_leg::WheelDriver)

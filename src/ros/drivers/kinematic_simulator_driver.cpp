@@ -1,0 +1,97 @@
+// Plugin yamabico_leg/KinematicSimulator: the core's simulated base (SPEC 6) behind the pluginlib
+// interface. Its options are parameters in the node's ~simulator/ namespace (config/default.yaml):
+//   motor_time_constant (s), encoder_ticks_per_rev, left_radius_error, right_radius_error,
+//   slip_noise, seed.
+// Fault injection for tests: the service ~simulator/inject_fault (std_srvs/Trigger) makes the
+// next encoder read fail, and ~simulator/fault_after (seconds after the node started, < 0: never)
+// makes every read after that instant fail.
+#include <memory>
+#include <mutex>
+
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include "yamabico_leg/core/kinematic_simulator.h"
+#include "yamabico_leg/wheel_driver.h"
+
+namespace yamabico_leg {
+
+class KinematicSimulatorDriver : public WheelDriver {
+ public:
+  std::string parameterNamespace() const override { return "simulator"; }
+
+  bool init(ros::NodeHandle& /*nh*/, ros::NodeHandle& driver_nh,
+            const core::LegParameters& parameters, std::string* error) override {
+    core::SimulatorOptions options;
+    driver_nh.param("motor_time_constant", options.motor_time_constant,
+                    options.motor_time_constant);
+    driver_nh.param("encoder_ticks_per_rev", options.encoder_ticks_per_rev,
+                    options.encoder_ticks_per_rev);
+    driver_nh.param("left_radius_error", options.left_radius_error, options.left_radius_error);
+    driver_nh.param("right_radius_error", options.right_radius_error,
+                    options.right_radius_error);
+    driver_nh.param("slip_noise", options.slip_noise, options.slip_noise);
+    int seed = static_cast<int>(options.seed);
+    driver_nh.param("seed", seed, seed);
+    options.seed = static_cast<uint32_t>(seed);
+    driver_nh.param("fault_after", fault_after_, -1.0);
+    const std::string problem = options.validate();
+    if (!problem.empty()) {
+      *error = "KinematicSimulator: " + problem;
+      return false;
+    }
+    simulator_ = std::make_unique<core::KinematicSimulator>(parameters.tread,
+                                                            parameters.wheel_radius, options);
+    inject_service_ = driver_nh.advertiseService("inject_fault",
+                                                 &KinematicSimulatorDriver::injectFault, this);
+    ROS_INFO("KinematicSimulator: tread %.4f m, wheel radius %.4f m, motor lag %g s, %d ticks/rev,"
+             " radius errors %g/%g, slip noise %g (seed %u)",
+             parameters.tread, parameters.wheel_radius, options.motor_time_constant,
+             options.encoder_ticks_per_rev, options.left_radius_error, options.right_radius_error,
+             options.slip_noise, options.seed);
+    return true;
+  }
+
+  bool read(double time, core::WheelReading* reading, std::string* error) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!pending_fault_.empty()) {
+        simulator_->injectReadFault(pending_fault_);
+        pending_fault_.clear();
+      }
+    }
+    if (fault_after_ >= 0.0 && time > fault_after_) {
+      // Keep the simulated wheels moving in time, but report a failure.
+      core::WheelReading ignored;
+      std::string ignored_error;
+      simulator_->read(time, &ignored, &ignored_error);
+      *error = "simulated encoder fault (fault_after " + std::to_string(fault_after_) + " s)";
+      return false;
+    }
+    return simulator_->read(time, reading, error);
+  }
+
+  bool write(const core::WheelCommand& command, std::string* error) override {
+    return simulator_->write(command, error);
+  }
+
+ private:
+  bool injectFault(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_fault_ = "simulated encoder fault (injected)";
+    response.success = true;
+    response.message = "the next encoder read fails";
+    return true;
+  }
+
+  std::unique_ptr<core::KinematicSimulator> simulator_;
+  ros::ServiceServer inject_service_;
+  std::mutex mutex_;
+  std::string pending_fault_;
+  double fault_after_ = -1.0;
+};
+
+}  // namespace yamabico_leg
+
+PLUGINLIB_EXPORT_CLASS(yamabico_leg::KinematicSimulatorDriver, yamabico_leg::WheelDriver)

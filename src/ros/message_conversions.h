@@ -1,0 +1,57 @@
+// The one place where core types and ROS messages meet: free functions toRos / fromRos.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/time.h>
+#include <sensor_msgs/JointState.h>
+
+#include "yamabico_leg/LegStatus.h"
+#include "yamabico_leg/MotionCommand.h"
+#include "yamabico_leg/Reply.h"
+#include "yamabico_leg/TerminatingCondition.h"
+#include "yamabico_leg/core/leg_engine.h"
+#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/motion_command.h"
+#include "yamabico_leg/core/reply.h"
+#include "yamabico_leg/core/wheel_driver.h"
+
+namespace yamabico_leg {
+
+// Leg status and replies. `frame` is the odom frame the status is expressed in.
+LegStatus toRos(const core::LegStatus& status, const ros::Time& stamp, const std::string& frame);
+Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame);
+core::LegStatus fromRos(const LegStatus& status);
+
+// Structured motion commands. fromRos is false with `error` on an unknown operation, condition
+// kind or variable name; values are checked later by the engine.
+bool fromRos(const TerminatingCondition& condition, core::TerminatingCondition* out,
+             std::string* error);
+bool fromRos(const MotionCommand& command, core::MotionCommand* out, std::string* error);
+TerminatingCondition toRos(const core::TerminatingCondition& condition);
+MotionCommand toRos(const core::MotionCommand& command);
+
+// Row-major 6x6 diagonals (x y z roll pitch yaw) for the odometry covariances.
+using CovarianceDiagonal = std::array<double, 6>;
+
+// nav_msgs/Odometry of the leg status: pose XX YY DD (the quaternion of the wrapped angle), twist
+// in the base frame (v = (VR + VL) / 2, omega = (VR - VL) / tread).
+nav_msgs::Odometry toOdometry(const core::LegStatus& status, double tread, const ros::Time& stamp,
+                              const std::string& odom_frame, const std::string& base_frame,
+                              const CovarianceDiagonal& pose_covariance,
+                              const CovarianceDiagonal& twist_covariance);
+geometry_msgs::TransformStamped toTransform(const core::LegStatus& status, const ros::Time& stamp,
+                                            const std::string& odom_frame,
+                                            const std::string& base_frame);
+// Wheel angles (rad) and velocities (rad/s) as reported by the driver.
+sensor_msgs::JointState toJointState(const core::WheelReading& reading, const ros::Time& stamp,
+                                     const std::string& left_joint,
+                                     const std::string& right_joint);
+geometry_msgs::PoseStamped toPoseStamped(const core::PathSample& sample, const ros::Time& stamp,
+                                         const std::string& frame);
+
+}  // namespace yamabico_leg

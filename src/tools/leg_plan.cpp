@@ -1,0 +1,422 @@
+// leg_plan: runs a command sequence through the core and the kinematic simulator offline (no ROS
+// master), printing every reply as one JSON object per line, and optionally writing the travelled
+// path as CSV and the paper's Fig. 5 / Fig. 6 as PNG figures.
+//
+//   leg_plan [--config FILE.yaml] [--set NAME=VALUE]... [--rate HZ] [--duration S] [--csv FILE]
+//            [--plot PREFIX] (TEXT | --file FILE)
+//
+// Exit status: 0 done, 2 rejected text or bad options / configuration, 1 internal or plot failure.
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "yamabico_leg/core/kinematic_simulator.h"
+#include "yamabico_leg/core/leg_engine.h"
+#include "yamabico_leg/core/reply.h"
+#include "yamabico_leg/tools/leg_config.h"
+
+extern char** environ;
+
+namespace yamabico_leg {
+namespace tools {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitUsage = 2;
+
+constexpr const char* kPython = "/usr/bin/python3";
+constexpr const char* kPlotScriptName = "plot_leg_plan.py";
+
+using Json = nlohmann::ordered_json;
+
+// A failure that ends the program with `code` after printing `message` on stderr.
+struct Failure {
+  int code;
+  std::string message;
+};
+
+Json statusJson(const core::LegStatus& s) {
+  Json j;
+  j["xx"] = s.xx;
+  j["yy"] = s.yy;
+  j["dd"] = s.dd;
+  j["ss"] = s.ss;
+  j["xxo"] = s.xxo;
+  j["yyo"] = s.yyo;
+  j["ddo"] = s.ddo;
+  j["sso"] = s.sso;
+  j["vr"] = s.vr;
+  j["vl"] = s.vl;
+  j["str"] = s.str;
+  j["cns"] = s.cns;
+  j["command_id"] = s.command_id;
+  j["queued"] = s.queued;
+  return j;
+}
+
+Json replyJson(const core::Reply& r) {
+  Json j;
+  j["kind"] = core::replyKindName(r.kind);
+  j["command_id"] = r.command_id;
+  j["tag"] = r.tag;
+  j["detail"] = r.detail;
+  j["variable"] = r.variable;
+  j["value"] = r.value;
+  j["t"] = r.time;
+  j["status"] = statusJson(r.status);
+  return j;
+}
+
+std::string readText(const std::string& path) {
+  if (path == "-") {
+    return std::string(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Failure{kExitUsage, "--file " + path + ": cannot open: " + std::strerror(errno)};
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+bool isFile(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string directoryOf(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+// The plotting script: $LEG_PLAN_PLOT_SCRIPT, else beside the executable (the installed bin
+// directory), else in the package's source tree (a devel-space build).
+std::string findPlotScript() {
+  if (const char* env = std::getenv("LEG_PLAN_PLOT_SCRIPT")) {
+    if (*env != '\0') return env;
+  }
+  char buffer[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n > 0) {
+    buffer[n] = '\0';
+    const std::string beside = directoryOf(buffer) + "/" + kPlotScriptName;
+    if (isFile(beside)) return beside;
+  }
+#ifdef YAMABICO_LEG_SCRIPTS_DIR
+  const std::string source = std::string(YAMABICO_LEG_SCRIPTS_DIR) + "/" + kPlotScriptName;
+  if (isFile(source)) return source;
+#endif
+  throw Failure{kExitInternal, std::string("cannot find ") + kPlotScriptName +
+                                   " (set LEG_PLAN_PLOT_SCRIPT to its path)"};
+}
+
+// Runs /usr/bin/python3 SCRIPT ARGS... with its stdout sent to our stderr (stdout carries only
+// JSON lines). Throws Failure{1} unless it exits 0.
+void runPython(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {kPython};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::fflush(stdout);
+  std::cout.flush();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, kPython, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    throw Failure{kExitInternal, std::string("cannot run ") + kPython + ": " + std::strerror(rc) +
+                                     " (install python3-matplotlib: scripts/install-deps)"};
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw Failure{kExitInternal, "waitpid failed"};
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw Failure{kExitInternal, "plotting failed: " + all[1] + " exited with status " +
+                                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status)
+                                                                      : 128 + WTERMSIG(status))};
+  }
+}
+
+std::string formatDouble(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", v);
+  return buffer;
+}
+
+void writeCsv(std::ofstream& csv, const std::string& path,
+              const std::vector<core::PathSample>& samples) {
+  csv << "t,x,y,theta,vr,vl,command_id,phase\n";
+  for (const core::PathSample& s : samples) {
+    csv << formatDouble(s.time) << ',' << formatDouble(s.x) << ',' << formatDouble(s.y) << ','
+        << formatDouble(s.theta) << ',' << formatDouble(s.vr) << ',' << formatDouble(s.vl) << ','
+        << s.command_id << ',' << (s.transient ? "transient" : "steady") << '\n';
+  }
+  csv.close();
+  if (!csv) throw Failure{kExitInternal, "--csv " + path + ": write failed"};
+}
+
+core::PathSample sampleFromStatus(double time, const core::LegStatus& s) {
+  core::PathSample sample;
+  sample.time = time;
+  sample.x = s.xx;
+  sample.y = s.yy;
+  sample.theta = s.dd;
+  sample.vr = s.vr;
+  sample.vl = s.vl;
+  sample.command_id = s.command_id;
+  sample.transient = !s.cns;
+  return sample;
+}
+
+struct Options {
+  std::string config_file;
+  std::vector<std::string> overrides;
+  std::optional<double> rate;
+  double duration = 600.0;
+  std::string csv;
+  std::string plot;
+  std::string file;
+  std::vector<std::string> text;
+};
+
+int run(const Options& options) {
+  // Configuration: built-in defaults (= config/default.yaml), the file, the overrides, --rate.
+  LegConfig config;
+  std::string error;
+  if (!options.config_file.empty() && !loadConfigFile(options.config_file, &config, &error)) {
+    throw Failure{kExitUsage, error};
+  }
+  for (const std::string& assignment : options.overrides) {
+    if (!applyOverride(assignment, &config, &error)) throw Failure{kExitUsage, error};
+  }
+  if (options.rate && std::isfinite(*options.rate) && *options.rate > 0.0) {
+    config.leg.control_rate = *options.rate;
+  }
+  const std::string invalid = validateConfig(config);
+  if (!invalid.empty()) throw Failure{kExitUsage, "invalid configuration: " + invalid};
+
+  // The command sequence.
+  if (options.text.empty() == options.file.empty()) {
+    throw Failure{kExitUsage, "give the command sequence either as TEXT or with --file FILE"};
+  }
+  std::string text;
+  std::string origin;
+  if (!options.file.empty()) {
+    text = readText(options.file);
+    origin = options.file == "-" ? "<stdin>" : options.file;
+  } else {
+    for (const std::string& part : options.text) text += (text.empty() ? "" : " ") + part;
+  }
+  if (!std::isfinite(options.duration) || options.duration < 0.0) {
+    throw Failure{kExitUsage,
+                  "--duration must be a number >= 0, got " + formatDouble(options.duration)};
+  }
+  if (options.rate && !(std::isfinite(*options.rate) && *options.rate > 0.0)) {
+    throw Failure{kExitUsage, "--rate must be a number > 0, got " + formatDouble(*options.rate)};
+  }
+
+  std::optional<core::KinematicSimulator> simulator;
+  std::optional<core::LegEngine> engine;
+  try {
+    simulator.emplace(config.leg.tread, config.leg.wheel_radius, config.simulator);
+    engine.emplace(config.leg, &*simulator);
+  } catch (const std::invalid_argument& e) {
+    throw Failure{kExitUsage, std::string("invalid configuration: ") + e.what()};
+  }
+
+  const core::ExecuteResult accepted = engine->execute(text);
+  if (!accepted.success) {
+    // "<file>:<line>:<column>: ..." like a compiler; nothing ran and stdout stays empty.
+    throw Failure{kExitUsage, (origin.empty() ? "" : origin + ":") + accepted.message};
+  }
+
+  // Outputs are checked before anything runs (tick 0).
+  std::ofstream csv_file;
+  if (!options.csv.empty()) {
+    csv_file.open(options.csv);
+    if (!csv_file) {
+      throw Failure{kExitUsage, "--csv " + options.csv + ": cannot write: " + std::strerror(errno)};
+    }
+  }
+  if (!options.plot.empty()) {
+    const std::string dir = directoryOf(options.plot);
+    if (::access(dir.c_str(), W_OK) != 0) {
+      throw Failure{kExitUsage, "--plot " + options.plot + ": cannot write in " + dir + ": " +
+                                    std::strerror(errno)};
+    }
+  }
+
+  std::vector<core::PathSample> samples;
+  const bool want_path = !options.csv.empty() || !options.plot.empty();
+  auto drain = [&]() {
+    for (const core::Reply& reply : engine->takeReplies()) {
+      std::cout << replyJson(reply).dump() << '\n';
+    }
+  };
+  drain();
+
+  // Ticks at t_k = k / rate, computed, not accumulated.
+  const double rate = config.leg.control_rate;
+  if (options.duration * rate > 1e12) {
+    throw Failure{kExitUsage, "--duration " + formatDouble(options.duration) + " at " +
+                                  formatDouble(rate) + " Hz is too many control ticks"};
+  }
+  const long long last_tick = static_cast<long long>(std::floor(options.duration * rate + 1e-9));
+  double t = 0.0;
+  std::string reason = "duration";
+  for (long long k = 0; k <= last_tick; ++k) {
+    t = static_cast<double>(k) / rate;
+    engine->tick(t);
+    drain();
+    if (want_path) {
+      std::vector<core::PathSample> batch = engine->takePathSamples();
+      const bool has_tick_sample = std::any_of(
+          batch.begin(), batch.end(), [t](const core::PathSample& s) { return s.time == t; });
+      if (!has_tick_sample) batch.push_back(sampleFromStatus(t, engine->status()));
+      samples.insert(samples.end(), batch.begin(), batch.end());
+    } else {
+      engine->takePathSamples();  // keep the engine's buffer from growing
+    }
+    if (!engine->busy() && engine->atRest()) {
+      reason = "done";
+      break;
+    }
+  }
+
+  Json end;
+  end["kind"] = "END";
+  end["t"] = t;
+  end["reason"] = reason;
+  end["status"] = statusJson(engine->status());
+  std::cout << end.dump() << '\n';
+  std::cout.flush();
+
+  if (want_path) {
+    std::stable_sort(
+        samples.begin(), samples.end(),
+        [](const core::PathSample& a, const core::PathSample& b) { return a.time < b.time; });
+    // The same instant may come both as a tick and as a command start: keep one row.
+    samples.erase(std::unique(samples.begin(), samples.end(),
+                              [](const core::PathSample& a, const core::PathSample& b) {
+                                return a.time == b.time && a.command_id == b.command_id;
+                              }),
+                  samples.end());
+  }
+  std::string csv_path = options.csv;
+  std::string temporary;
+  if (csv_path.empty() && !options.plot.empty()) {
+    const char* tmpdir = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/leg_plan_XXXXXX";
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) throw Failure{kExitInternal, "cannot create a temporary CSV file"};
+    ::close(fd);
+    temporary = csv_path = name.data();
+  }
+  if (!temporary.empty()) {
+    csv_file.open(temporary);
+    if (!csv_file) throw Failure{kExitInternal, "cannot write the temporary CSV " + temporary};
+  }
+  if (!csv_path.empty()) writeCsv(csv_file, csv_path, samples);
+  if (!options.plot.empty()) {
+    std::string title = options.plot;
+    const std::size_t slash = title.rfind('/');
+    if (slash != std::string::npos) title = title.substr(slash + 1);
+    try {
+      runPython({findPlotScript(), csv_path, options.plot, "--title", title});
+    } catch (...) {
+      if (!temporary.empty()) std::remove(temporary.c_str());
+      throw;
+    }
+    if (!temporary.empty()) std::remove(temporary.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace tools
+}  // namespace yamabico_leg
+
+int main(int argc, char** argv) {
+  using yamabico_leg::tools::Failure;
+  yamabico_leg::tools::Options options;
+  CLI::App app{
+      "Runs a yamabico_leg command sequence through the leg engine and the kinematic simulator "
+      "offline (no ROS master). Prints every reply as one JSON object per line, then an END "
+      "line with the final leg status.",
+      "leg_plan"};
+  app.add_option("--config", options.config_file,
+                 "YAML parameters (config/default.yaml format); default: the built-in defaults")
+      ->type_name("FILE.yaml");
+  app.add_option("--set", options.overrides,
+                 "override one parameter, e.g. acceleration=1, simulator.slip_noise=0.01")
+      ->type_name("NAME=VALUE")
+      ->allow_extra_args(false);  // one NAME=VALUE per --set; TEXT stays positional
+  double rate = 0.0;
+  CLI::Option* rate_option =
+      app.add_option("--rate", rate, "control rate in Hz (default: control_rate)")->type_name("HZ");
+  app.add_option("--duration", options.duration,
+                 "stop after this many simulated seconds at most (default 600)")
+      ->type_name("S");
+  app.add_option("--csv", options.csv,
+                 "write t,x,y,theta,vr,vl,command_id,phase at every control tick")
+      ->type_name("FILE");
+  app.add_option("--plot", options.plot,
+                 "write PREFIX_path.png (the paper's Fig. 5) and PREFIX_speeds.png (Fig. 6)")
+      ->type_name("PREFIX");
+  CLI::Option* file = app.add_option("--file", options.file,
+                                     "read the sequence from FILE (- for "
+                                     "standard input)")
+                          ->type_name("FILE");
+  CLI::Option* text = app.add_option("TEXT", options.text, "the command sequence (SPEC section 3)");
+  file->excludes(text);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (rate_option->count() > 0) options.rate = rate;
+
+  try {
+    return yamabico_leg::tools::run(options);
+  } catch (const Failure& failure) {
+    std::cout.flush();
+    std::cerr << "leg_plan: " << failure.message << std::endl;
+    return failure.code;
+  } catch (const std::exception& e) {
+    std::cout.flush();
+    std::cerr << "leg_plan: internal error: " << e.what() << std::endl;
+    return 1;
+  }
+}
