@@ -253,9 +253,6 @@ bool KinematicSimulator::write(const WheelCommand& command, std::string* error) 
     return fail("wheel command velocities must be finite, got left " +
                 number(command.left_velocity) + ", right " + number(command.right_velocity));
   }
-  WheelCommand stored;
-  stored.left_velocity = command.left_velocity;
-  stored.right_velocity = command.right_velocity;
   for (size_t i = 0; i < command.profile.size(); ++i) {
     const WheelSegment& segment = command.profile[i];
     if (!allFinite({segment.start, segment.duration, segment.left_velocity, segment.right_velocity,
@@ -266,15 +263,23 @@ bool KinematicSimulator::write(const WheelCommand& command, std::string* error) 
       return fail("wheel command profile segment " + std::to_string(i) +
                   " has a negative duration, got " + number(segment.duration));
     }
-    if (segment.duration > 0.0) stored.profile.push_back(segment);
   }
-  std::stable_sort(stored.profile.begin(), stored.profile.end(),
-                   [](const WheelSegment& p, const WheelSegment& q) { return p.start < q.start; });
-
   const SetpointPiece now = setpointFrom(command_, before_left_, before_right_, time_);
   before_left_ = now.left;
   before_right_ = now.right;
-  command_ = std::move(stored);
+  // Stored in place (the vector keeps its capacity: no allocation per write).
+  command_.left_velocity = command.left_velocity;
+  command_.right_velocity = command.right_velocity;
+  command_.profile.clear();
+  for (const WheelSegment& segment : command.profile) {
+    if (segment.duration > 0.0) command_.profile.push_back(segment);
+  }
+  const auto by_start = [](const WheelSegment& p, const WheelSegment& q) {
+    return p.start < q.start;
+  };
+  if (!std::is_sorted(command_.profile.begin(), command_.profile.end(), by_start)) {
+    std::stable_sort(command_.profile.begin(), command_.profile.end(), by_start);
+  }
   return true;
 }
 

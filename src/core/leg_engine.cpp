@@ -102,6 +102,8 @@ struct LegEngine::State {
   std::vector<Pending> pending;
   std::vector<Reply> replies;
   std::vector<PathSample> samples;
+  WheelCommand command_out;  // reused by tick() (no allocation per tick)
+  bool quiet = false;        // predictPath's copy: no reply texts, replies dropped
 
   // --- planning cursor (valid inside plan()) ---
   double tau = 0.0;
@@ -111,6 +113,55 @@ struct LegEngine::State {
 namespace {
 
 using State = LegEngine::State;
+
+// predictPath's base: ideal encoders in closed form (the joint angles are the integral of the
+// written profile), without the simulator's ground-truth quadrature, which nothing there reads.
+class IdealEncoders : public WheelDriver {
+ public:
+  IdealEncoders(double time, double left_velocity, double right_velocity)
+      : time_(time), left_velocity_(left_velocity), right_velocity_(right_velocity) {}
+  bool read(double time, WheelReading* reading, std::string*) override {
+    while (time_ < time) {
+      double left = command_.left_velocity, right = command_.right_velocity;
+      double la = 0.0, ra = 0.0, until = time;
+      for (const WheelSegment& seg : command_.profile) {
+        if (seg.duration <= 0.0) continue;
+        if (time_ < seg.start) {
+          until = std::min(until, seg.start);
+          left = left_velocity_;
+          right = right_velocity_;
+          break;
+        }
+        if (time_ < seg.end()) {
+          left = seg.leftVelocityAt(time_);
+          right = seg.rightVelocityAt(time_);
+          la = seg.left_acceleration;
+          ra = seg.right_acceleration;
+          until = std::min(until, seg.end());
+          break;
+        }
+      }
+      const double d = until - time_;
+      left_angle_ += d * (left + 0.5 * la * d);
+      right_angle_ += d * (right + 0.5 * ra * d);
+      left_velocity_ = left + la * d;
+      right_velocity_ = right + ra * d;
+      time_ = until;
+    }
+    *reading = WheelReading{time_, left_angle_, right_angle_, left_velocity_, right_velocity_};
+    return true;
+  }
+  bool write(const WheelCommand& command, std::string*) override {
+    command_ = command;
+    return true;
+  }
+
+ private:
+  double time_;
+  double left_angle_ = 0.0, right_angle_ = 0.0;
+  double left_velocity_, right_velocity_;
+  WheelCommand command_;
+};
 
 }  // namespace
 
@@ -400,7 +451,9 @@ int satisfiedNow(const State& s) {
   return -1;
 }
 
-std::string conditionDetail(const ArmedCondition& a) { return a.condition.describe(); }
+std::string conditionDetail(const State& s, const ArmedCondition& a) {
+  return s.quiet ? std::string() : a.condition.describe();
+}
 
 void beginBrake(State& s) {
   ArmedCondition& armed = s.current.armed[s.current.stop_condition];
@@ -427,12 +480,12 @@ void settleInstant(State& s, int* budget) {
     }
     if (s.current.braking && s.profiler.constantSpeed()) {
       finishCurrent(s, Reply::Kind::kTerminated,
-                    conditionDetail(s.current.armed[s.current.stop_condition]));
+                    conditionDetail(s, s.current.armed[s.current.stop_condition]));
       continue;
     }
     const int i = satisfiedNow(s);
     if (i >= 0) {
-      finishCurrent(s, Reply::Kind::kTerminated, conditionDetail(s.current.armed[i]));
+      finishCurrent(s, Reply::Kind::kTerminated, conditionDetail(s, s.current.armed[i]));
       continue;
     }
     if (s.current.stop_condition >= 0 && !s.current.braking) {
@@ -546,7 +599,7 @@ void releasePending(State& s, double upto) {
     Pending& p = s.pending[i];
     if (p.reply.time <= upto) {
       if (p.has_sample) s.samples.push_back(p.sample);
-      s.replies.push_back(std::move(p.reply));
+      if (!s.quiet) s.replies.push_back(std::move(p.reply));
     } else {
       if (kept != i) s.pending[kept] = std::move(p);  // never self-move: it empties strings
       ++kept;
@@ -848,7 +901,7 @@ void LegEngine::tick(double time) {
                     s.status.command_id, !s.status.cns, false};
   s.samples.push_back(sample);
 
-  WheelCommand command;
+  WheelCommand& command = s.command_out;
   command.right_velocity = s.profiler.right() / r;
   command.left_velocity = s.profiler.left() / r;
   command.profile = s.written;
@@ -898,7 +951,8 @@ std::vector<PathSample> LegEngine::predictPath(double horizon, double step) cons
   std::vector<PathSample> out;
   const State& src = *state_;
   if (!src.started) return out;
-  KinematicSimulator simulator(src.parameters.tread, src.parameters.wheel_radius);
+  IdealEncoders simulator(src.time, src.measured_vl / src.parameters.wheel_radius,
+                          src.measured_vr / src.parameters.wheel_radius);
   LegParameters p = src.parameters;
   p.control_rate = 1.0 / step;
   LegEngine copy(p, &simulator);
@@ -907,8 +961,7 @@ std::vector<PathSample> LegEngine::predictPath(double horizon, double step) cons
   s.parameters = p;
   s.replies.clear();
   s.samples.clear();
-  simulator.setTime(src.time);
-  simulator.setTruePose(src.pose);
+  s.quiet = true;
   WheelCommand command;
   command.profile = src.written;
   if (!src.written.empty()) {

@@ -7,18 +7,13 @@ namespace core {
 namespace {
 
 // The commanded joint velocity of one wheel on [t0, t1], as pieces of (start, duration, v0, a).
-struct LinearPiece {
-  double start;
-  double duration;
-  double velocity;
-  double acceleration;
-};
+using LinearPiece = OdometryLinearPiece;
 
 // Splits [t0, t1] at the commanded breakpoints; where the command does not cover the interval the
 // last velocity (or `fallback` before any) is held.
-std::vector<LinearPiece> commandedPieces(const std::vector<WheelSegment>& commanded, double t0,
-                                         double t1, bool right, double fallback) {
-  std::vector<LinearPiece> pieces;
+void commandedPieces(const std::vector<WheelSegment>& commanded, double t0, double t1, bool right,
+                     double fallback, std::vector<LinearPiece>& pieces) {
+  pieces.clear();
   double t = t0;
   double held = fallback;
   for (const WheelSegment& seg : commanded) {
@@ -38,7 +33,6 @@ std::vector<LinearPiece> commandedPieces(const std::vector<WheelSegment>& comman
     held = v0 + a * seg.duration;
   }
   if (t < t1) pieces.push_back({t, t1 - t, held, 0.0});
-  return pieces;
 }
 
 // Integral and end value of the pieces.
@@ -77,16 +71,16 @@ PathState Odometry::integrate(const PathState& state, const WheelReading& readin
   // Per wheel: commanded shape + quadratic correction e(t) = e0 + e1 t + e2 t^2 on [0, T] that
   // matches the measured velocities at both readings and the measured angle increment.
   struct Wheel {
-    std::vector<LinearPiece> pieces;
+    std::vector<LinearPiece>& pieces;
     double e0, e1, e2;
   };
   auto makeWheel = [&](bool right) {
-    Wheel w;
+    Wheel w{right ? right_pieces_ : left_pieces_, 0.0, 0.0, 0.0};
     const double v_start = right ? last_.right_velocity : last_.left_velocity;
     const double v_end = right ? reading.right_velocity : reading.left_velocity;
     const double angle = right ? reading.right_angle - last_.right_angle
                                : reading.left_angle - last_.left_angle;
-    w.pieces = commandedPieces(commanded, t0, t1, right, v_start);
+    commandedPieces(commanded, t0, t1, right, v_start, w.pieces);
     const LinearPiece& first = w.pieces.front();
     const LinearPiece& last = w.pieces.back();
     const double c_start = first.velocity;
@@ -104,7 +98,10 @@ PathState Odometry::integrate(const PathState& state, const WheelReading& readin
   const Wheel left = makeWheel(false);
 
   // Integrate on the union of both wheels' breakpoints.
-  std::vector<double> cuts{t0, t1};
+  std::vector<double>& cuts = cuts_;
+  cuts.clear();
+  cuts.push_back(t0);
+  cuts.push_back(t1);
   for (const Wheel* w : {&right, &left}) {
     for (const LinearPiece& p : w->pieces) cuts.push_back(p.start);
   }

@@ -46,6 +46,23 @@ PathState advancePath(const PathState& start, const WheelSpeedPiece& piece, doub
     end.y = start.y;
     return end;
   }
+  // Constant speeds (to rounding): the exact circular arc (or straight line) in closed form.
+  {
+    const double T = duration;
+    const double dtheta = 0.125 * std::abs(w.c1) * T * T + 0.13 * std::abs(w.c2) * T * T * T;
+    const double dv = 0.5 * std::abs(v.c1) * T + std::abs(v.c2) * T * T;
+    const double ds = end.s - start.s;
+    const double turned = end.theta - start.theta;
+    const double bound = (std::abs(ds) + dv * T) * dtheta + dv * T * std::abs(turned);
+    if (bound <= 1e-15) {
+      const double half = 0.5 * turned;
+      const double sinc = std::abs(half) < 1e-4 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
+      const double heading = start.theta + half;
+      end.x = start.x + ds * sinc * std::cos(heading);
+      end.y = start.y + ds * sinc * std::sin(heading);
+      return end;
+    }
+  }
   const double turn = maxAbs(w, duration) * duration;
   const int subpieces = std::max(1, static_cast<int>(std::ceil(turn / kMaxTurnPerSubpiece)));
   const double width = duration / subpieces;

@@ -55,7 +55,7 @@ WheelSpeedPiece TransientProfiler::piece() const {
 void TransientProfiler::advanceWheel(Wheel* wheel, double dt) {
   if (wheel->remaining <= 0.0) return;
   // Arrival is snapped to the exact target so that CNS, STR and `speed =` hold exactly there.
-  if (dt >= wheel->remaining * (1.0 - 1e-12)) {
+  if (dt >= wheel->remaining - 1e-12) {
     wheel->speed = wheel->target;
     wheel->acceleration = 0.0;
     wheel->remaining = 0.0;

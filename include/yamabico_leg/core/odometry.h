@@ -13,6 +13,14 @@
 namespace yamabico_leg {
 namespace core {
 
+// One wheel's commanded joint velocity on a sub-interval (odometry.cpp's working storage).
+struct OdometryLinearPiece {
+  double start;
+  double duration;
+  double velocity;
+  double acceleration;
+};
+
 class Odometry {
  public:
   Odometry(double tread, double wheel_radius);
@@ -36,6 +44,9 @@ class Odometry {
   double wheel_radius_;
   bool initialized_ = false;
   WheelReading last_;
+  // Scratch storage reused by integrate() (no allocation per call in the steady state).
+  std::vector<OdometryLinearPiece> right_pieces_, left_pieces_;
+  std::vector<double> cuts_;
 };
 
 }  // namespace core
