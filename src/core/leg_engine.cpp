@@ -87,6 +87,8 @@ struct LegEngine::State {
   CommandFifo fifo;
   Executing current;
   uint32_t next_id = 1;
+  uint32_t executing_id = 0;  // the executing command as far as released replies tell
+  std::string executing_tag;
 
   bool started = false;
   double time = 0.0;          // of the last tick
@@ -266,7 +268,9 @@ std::optional<double> locateCondition(const State& s, const ArmedCondition& arme
       const double d1 = piece.right.c1 - piece.left.c1;
       if (std::abs(d0) <= kStraightTolerance) return 0.0;
       if (d0 * d1 >= 0.0) return std::nullopt;
-      const double t = (std::abs(d0) - kStraightTolerance) / std::abs(d1);
+      // Aim at half the band: the first instant of |d| <= tolerance is at most
+      // 0.5e-9 / |d'| earlier, and rounding cannot leave the located instant outside the band.
+      const double t = (std::abs(d0) - 0.5 * kStraightTolerance) / std::abs(d1);
       if (t <= h) return t;
       return std::nullopt;
     }
@@ -458,15 +462,11 @@ std::string conditionDetail(const State& s, const ArmedCondition& a) {
 void beginBrake(State& s) {
   ArmedCondition& armed = s.current.armed[s.current.stop_condition];
   const bool angular = isAngular(armed.condition.variable);
-  const double a = s.parameters.acceleration;
-  const double remaining = armed.side * (armed.condition.value - conditionValue(s, armed.condition));
-  const double braking =
-      armed.side * brakingDisplacement(s, s.profiler.right(), s.profiler.left(), angular, a);
-  double accel = a;
-  // Already inside the braking distance when the command starts: brake harder, uniformly, so the
-  // rest position is still the target.
-  if (braking > remaining && remaining > 0.0) accel = a * braking / remaining;
-  s.profiler.setTargets(0.0, 0.0, accel);
+  (void)angular;
+  // Uniform deceleration at `acceleration`, a limit that is never exceeded: when the command
+  // starts already inside its braking distance the robot comes to rest past the target, and the
+  // TERMINATED reply says by how much.
+  s.profiler.setTargets(0.0, 0.0);
   s.current.braking = true;
 }
 
@@ -479,8 +479,16 @@ void settleInstant(State& s, int* budget) {
       continue;
     }
     if (s.current.braking && s.profiler.constantSpeed()) {
-      finishCurrent(s, Reply::Kind::kTerminated,
-                    conditionDetail(s, s.current.armed[s.current.stop_condition]));
+      const ArmedCondition& armed = s.current.armed[s.current.stop_condition];
+      std::string detail = conditionDetail(s, armed);
+      const double miss = conditionValue(s, armed.condition) - armed.condition.value;
+      if (!s.quiet && std::abs(miss) > kArmTolerance) {
+        detail += " (and stop: at rest " + shortNumber(std::abs(miss)) +
+                  (armed.side * miss > 0 ? " past" : " short of") +
+                  " the target: the braking distance at acceleration " +
+                  shortNumber(s.parameters.acceleration) + " was longer than the way left)";
+      }
+      finishCurrent(s, Reply::Kind::kTerminated, detail);
       continue;
     }
     const int i = satisfiedNow(s);
@@ -540,55 +548,59 @@ void plan(State& s, double period) {
   settleInstant(s, &budget);
   // The status of the tick instant, before later commands of the period latch anything.
   s.status = statusAt(s, s.pose, s.measured_vr, s.measured_vl);
-  while (s.tau < end && budget > 0) {
+  while (s.tau < end && budget-- > 0) {
     const double h = std::min(end - s.tau, s.profiler.timeToBreakpoint());
+    // The earliest event of each kind on this piece.
     double te = h;
-    enum class What { kNone, kCondition, kSignalS, kSignalD, kBrake } what = What::kNone;
+    int condition = -1;
+    double t_condition = kInf;
     for (std::size_t i = 0; i < s.current.armed.size(); ++i) {
       if (s.current.braking && static_cast<int>(i) == s.current.stop_condition) continue;
       const std::optional<double> t = locateCondition(s, s.current.armed[i], te);
-      if (t && *t < te) {
-        te = *t;
-        what = What::kCondition;
+      if (t && *t < t_condition) {
+        t_condition = *t;
+        condition = static_cast<int>(i);
+        te = std::min(te, *t);
       }
     }
     double threshold_s = 0.0, threshold_d = 0.0;
-    if (const auto t = locateSignal(s, s.ssi, false, h, &threshold_s); t && *t <= te) {
-      te = *t;
-      what = What::kSignalS;
-    }
-    if (const auto t = locateSignal(s, s.ddi, true, h, &threshold_d); t && *t <= te) {
-      if (what != What::kSignalS || *t < te) {
-        te = *t;
-        what = What::kSignalD;
-      }
-    }
+    const std::optional<double> t_ssi = locateSignal(s, s.ssi, false, te, &threshold_s);
+    if (t_ssi) te = std::min(te, *t_ssi);
+    const std::optional<double> t_ddi = locateSignal(s, s.ddi, true, te, &threshold_d);
+    if (t_ddi) te = std::min(te, *t_ddi);
+    std::optional<double> t_brake;
     if (s.current.stop_condition >= 0 && !s.current.braking) {
-      if (const auto t = locateBrake(s, te); t && *t < te) {
-        te = *t;
-        what = What::kBrake;
-      }
+      t_brake = locateBrake(s, te);
+      if (t_brake) te = std::min(te, *t_brake);
     }
-    if (what == What::kNone && s.tau + te >= end - kSameInstant * period) {
+    const double piece_start = s.tau;
+    const bool at_end = s.tau + te >= end - kSameInstant * period;
+    if (at_end) {
       advance(s, end - s.tau);
       s.tau = end;
     } else {
       advance(s, te);
     }
-    --budget;
-    // Signals first (an instant may carry both a signal and a termination).
-    for (int pass = 0; pass < 2; ++pass) {
-      IntervalSignal& sig = pass == 0 ? s.ssi : s.ddi;
-      if (!sig.active) continue;
-      double threshold = 0.0;
-      const auto t = locateSignal(s, sig, pass == 1, 0.0, &threshold);
-      if (t && *t == 0.0) {
-        sig.reference = threshold;  // the exact threshold, so signals do not drift
-        emitSignal(s, pass == 0 ? Interval::kSSI : Interval::kDDI,
-                   pass == 0 ? s.cursor.s : s.cursor.theta);
-      }
+    // Handle what was located at this instant, trusting the locator (re-testing the condition
+    // at the new state could disagree by rounding and stall). Signals first: an instant may
+    // carry both a signal and a termination.
+    const double now = s.tau - piece_start;
+    auto here = [&](const std::optional<double>& t) {
+      return t && *t <= now + kSameInstant * period;
+    };
+    if (here(t_ssi)) {
+      s.ssi.reference = threshold_s;  // the exact threshold, so signals do not drift
+      emitSignal(s, Interval::kSSI, s.cursor.s);
     }
-    if (what == What::kBrake) beginBrake(s);
+    if (here(t_ddi)) {
+      s.ddi.reference = threshold_d;
+      emitSignal(s, Interval::kDDI, s.cursor.theta);
+    }
+    if (condition >= 0 && here(t_condition)) {
+      finishCurrent(s, Reply::Kind::kTerminated, conditionDetail(s, s.current.armed[condition]));
+    } else if (here(t_brake)) {
+      beginBrake(s);
+    }
     settleInstant(s, &budget);
   }
 }
@@ -598,6 +610,14 @@ void releasePending(State& s, double upto) {
   for (std::size_t i = 0; i < s.pending.size(); ++i) {
     Pending& p = s.pending[i];
     if (p.reply.time <= upto) {
+      if (p.reply.kind == Reply::Kind::kStarted) {
+        s.executing_id = p.reply.command_id;
+        s.executing_tag = p.reply.tag;
+      } else if (p.reply.command_id == s.executing_id &&
+                 (p.reply.kind == Reply::Kind::kTerminated ||
+                  p.reply.kind == Reply::Kind::kAborted)) {
+        s.executing_id = 0;
+      }
       if (p.has_sample) s.samples.push_back(p.sample);
       if (!s.quiet) s.replies.push_back(std::move(p.reply));
     } else {
@@ -839,22 +859,30 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
           default: break;
         }
       };
+      // The value itself is written (not old + delta, which rounds).
       switch (command.variable) {
-        case Variable::kXX: s.pose.x += delta; s.latch.x0 += delta; break;
-        case Variable::kYY: s.pose.y += delta; s.latch.y0 += delta; break;
+        case Variable::kXX: s.pose.x = command.value; s.latch.x0 += delta; break;
+        case Variable::kYY: s.pose.y = command.value; s.latch.y0 += delta; break;
         case Variable::kDD:
-          s.pose.theta += delta;
+          s.pose.theta = command.value;
           s.latch.d0 += delta;
           s.ddi.reference += delta;
           break;
         case Variable::kSS:
-          s.pose.s += delta;
+          s.pose.s = command.value;
           s.latch.s0 += delta;
           s.ssi.reference += delta;
           break;
         default: break;
       }
       shift(s.status);
+      switch (command.variable) {
+        case Variable::kXX: s.status.xx = command.value; break;
+        case Variable::kYY: s.status.yy = command.value; break;
+        case Variable::kDD: s.status.dd = command.value; break;
+        case Variable::kSS: s.status.ss = command.value; break;
+        default: break;
+      }
       for (Pending& p : s.pending) shift(p.reply.status);
       s.replies.push_back(
           controlReply(s, variableName(command.variable), command.value, "update"));
@@ -910,32 +938,43 @@ void LegEngine::tick(double time) {
 
 void LegEngine::abort(const std::string& reason) {
   State& s = *state_;
-  releasePending(s, kInf);
+  // What was planned after the last tick has not happened: those replies are dropped, the
+  // command executing at the tick is ABORTED, and the commands that had only been planned to
+  // start since never started, so they are CANCELLED with the waiting ones.
+  releasePending(s, s.time + kSameInstant);
+  std::vector<std::pair<uint32_t, std::string>> never_started;
+  for (const Pending& p : s.pending) {
+    if (p.reply.kind == Reply::Kind::kStarted && p.reply.command_id != s.executing_id) {
+      never_started.emplace_back(p.reply.command_id, p.reply.tag);
+    }
+  }
+  s.pending.clear();
   s.tau = s.time;
   s.cursor = s.pose;
   refreshStatus(s);
-  if (s.current.id != 0) {
+  auto reply = [&](Reply::Kind kind, uint32_t id, const std::string& tag,
+                   const std::string& detail) {
     Reply r;
-    r.kind = Reply::Kind::kAborted;
-    r.command_id = s.current.id;
-    r.tag = s.current.command.tag;
-    r.detail = reason;
+    r.kind = kind;
+    r.command_id = id;
+    r.tag = tag;
+    r.detail = detail;
     r.time = s.time;
     r.status = s.status;
     s.replies.push_back(r);
+  };
+  if (s.executing_id != 0) {
+    reply(Reply::Kind::kAborted, s.executing_id, s.executing_tag, reason);
+  }
+  for (const auto& [id, tag] : never_started) {
+    reply(Reply::Kind::kCancelled, id, tag, "cancelled by abort: " + reason);
   }
   while (!s.fifo.empty()) {
     QueuedCommand q = s.fifo.pop();
-    Reply r;
-    r.kind = Reply::Kind::kCancelled;
-    r.command_id = q.id;
-    r.tag = q.command.tag;
-    r.detail = "cancelled by abort: " + reason;
-    r.time = s.time;
-    r.status = s.status;
-    s.replies.push_back(r);
+    reply(Reply::Kind::kCancelled, q.id, q.command.tag, "cancelled by abort: " + reason);
   }
   s.current = Executing{};
+  s.executing_id = 0;
   s.profiler.reset(0.0, 0.0);
   s.written.clear();
   s.status.command_id = 0;

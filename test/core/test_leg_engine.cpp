@@ -649,17 +649,20 @@ TEST_F(LegEngineTest, AndStopShortDistanceBrakesBeforeReachingCommandedSpeed) {
   EXPECT_NEAR(statusAtTick(0.64).vr, peak_v - 0.5 * (0.64 - peak_t), kExact);  // braking
 }
 
-TEST_F(LegEngineTest, AndStopInsideBrakingDistanceDeceleratesUniformlyToTarget) {
-  // Cruising at 0.5 (CNS at 1 s, SS 0.25), the braking distance at 0.5 m/s^2 is 0.25 m > 0.1 m: it
-  // must decelerate uniformly at v^2 / (2 d) = 1.25 m/s^2, coming to rest after 2 d / v = 0.4 s.
+TEST_F(LegEngineTest, AndStopInsideBrakingDistanceKeepsTheAccelerationAndReportsTheOvershoot) {
+  // Cruising at 0.5 (CNS at 1 s, SS 0.25), the braking distance at 0.5 m/s^2 is 0.25 m > 0.1 m.
+  // `acceleration` is a limit (doc/semantics.md): it brakes at once at 0.5 m/s^2, rests after
+  // 1 s, 0.25 m further, i.e. 0.15 m past the target, and the reply says so.
   run("gostraight in 0.5 until CNS\ngostraight in 0.5 until SSO = 0.1 and stop");
   ASSERT_TRUE(idle_);
   const Reply end = one(Kind::kTerminated, 2);
-  EXPECT_NEAR(end.time, 1.4, kExact);
-  EXPECT_NEAR(end.status.sso, 0.1, kExact);
-  EXPECT_NEAR(end.status.ss, 0.35, kExact);
+  EXPECT_NEAR(end.time, 2.0, kExact);
+  EXPECT_NEAR(end.status.sso, 0.25, kExact);
+  EXPECT_NEAR(end.status.ss, 0.5, kExact);
   EXPECT_NEAR(end.status.vr, 0.0, kExact);
-  EXPECT_NEAR(statusAtTick(1.2).vr, 0.5 - 1.25 * 0.2, kExact);
+  EXPECT_NEAR(statusAtTick(1.2).vr, 0.5 - 0.5 * 0.2, kExact);
+  EXPECT_NE(end.detail.find("SSO = 0.1"), std::string::npos) << end.detail;
+  EXPECT_NE(end.detail.find("0.15 past the target"), std::string::npos) << end.detail;
 }
 
 TEST_F(LegEngineTest, AndStopSpinRestsExactlyAtDdoTarget) {
