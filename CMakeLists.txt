@@ -113,6 +113,7 @@ if(CATKIN_ENABLE_TESTING)
     test_transient_profiler
     test_leg_engine
     test_paper_examples
+    test_leg_engine_properties
   )
   foreach(name ${YAMABICO_CORE_TESTS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/${name}.cpp)
@@ -152,6 +153,8 @@ if(CATKIN_ENABLE_TESTING)
       add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
       target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
       target_link_libraries(test_ros_${name} yamabico_leg_ros)
+      target_compile_definitions(test_ros_${name} PRIVATE
+        LEG_CMD_EXECUTABLE="$<TARGET_FILE:leg_cmd>")
       add_dependencies(test_ros_${name} leg_node yamabico_leg_drivers leg_cmd)
     endif()
   endforeach()

@@ -11,6 +11,7 @@
   <arg name="output_dir" default=""/>
   <arg name="sequences" default="moving_straight_1 moving_straight_2 changing_direction modifying_direction changing_lane fig5 and_stop_signals"/>
   <arg name="pause" default="1.0"/>
+  <arg name="linger" default="0.0"/>
 
   <include file="$(find yamabico_leg)/launch/sim.launch">
     <arg name="fast" value="$(arg fast)"/>
@@ -22,5 +23,6 @@
     <param name="sequences" value="$(arg sequences)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="pause" value="$(arg pause)"/>
+    <param name="linger" value="$(arg linger)"/>
   </node>
 </launch>

@@ -10,7 +10,7 @@ rejected or a command is ABORTED). With ~output_dir set it also writes what it s
   ros_demo_speeds.png  VR and VL over time from leg/status (the paper's Fig. 6)
 
 Parameters: ~sequence_dir, ~sequences (space-separated names), ~output_dir, ~pause (s between
-sequences), ~timeout (s per sequence, wall time).
+sequences), ~timeout (s per sequence, wall time), ~linger (wall s to stay up at the end).
 """
 import math
 import os
@@ -106,6 +106,9 @@ class Brain:
             if pause > 0:
                 rospy.sleep(pause)
         time.sleep(1.0)  # the last markers
+        linger = float(rospy.get_param("~linger", 0.0))
+        if linger > 0:
+            time.sleep(linger)  # e.g. for a last screenshot of rviz
         if output_dir:
             self.figures(output_dir)
         print("\ndemo_brain: %s" % ("all sequences done" if ok else "FAILED"), flush=True)

@@ -1009,8 +1009,10 @@ std::vector<PathSample> LegEngine::predictPath(double horizon, double step) cons
   }
   std::string error;
   simulator.write(command, &error);
-  WheelReading start{src.time, 0.0, 0.0, src.measured_vr / p.wheel_radius,
-                     src.measured_vl / p.wheel_radius};
+  WheelReading start;  // field by field: the order of WheelReading's members is easy to mix up
+  start.time = src.time;
+  start.left_velocity = src.measured_vl / p.wheel_radius;
+  start.right_velocity = src.measured_vr / p.wheel_radius;
   s.odometry.reset(start);
   // The current period was planned with the real period: its end is the copy's first tick.
   double t = src.time + src.parameters.controlPeriod();

@@ -55,11 +55,12 @@ std_msgs::ColorRGBA color(float r, float g, float b, float a = 1.0f) {
   return c;
 }
 
-geometry_msgs::Point point(const core::PathSample& sample) {
+// z only orders the layers in a top-down view: transient over steady over the arrows.
+geometry_msgs::Point point(const core::PathSample& sample, double z = 0.0) {
   geometry_msgs::Point p;
   p.x = sample.x;
   p.y = sample.y;
-  p.z = 0.0;
+  p.z = z;
   return p;
 }
 
@@ -195,12 +196,12 @@ bool LegNode::loadParameters(std::string* error) {
     std::copy(values.begin(), values.end(), diagonal->begin());
   }
 
-  for (auto [name, value] : {std::make_pair("odom_rate", o.odom_rate),
-                             std::make_pair("status_rate", o.status_rate),
-                             std::make_pair("path_rate", o.path_rate),
-                             std::make_pair("realtime_factor", o.realtime_factor),
-                             std::make_pair("request_timeout", o.request_timeout),
-                             std::make_pair("prediction_step", o.prediction_step)}) {
+  for (auto [name, value] :
+       {std::make_pair("odom_rate", o.odom_rate), std::make_pair("status_rate", o.status_rate),
+        std::make_pair("path_rate", o.path_rate),
+        std::make_pair("realtime_factor", o.realtime_factor),
+        std::make_pair("request_timeout", o.request_timeout),
+        std::make_pair("prediction_step", o.prediction_step)}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
       *error = std::string("~") + name + " must be > 0, got " + std::to_string(value);
       return false;
@@ -222,8 +223,10 @@ bool LegNode::loadParameters(std::string* error) {
     std::string urdf_error;
     if (!wheelGeometryFromUrdf(xml, o.left_wheel_joint, o.right_wheel_joint, &geometry,
                                &urdf_error)) {
-      *error = std::string(has_tread ? "~wheel_radius" : has_radius ? "~tread" : "~tread and "
-                                                                                 "~wheel_radius") +
+      *error = std::string(has_tread    ? "~wheel_radius"
+                           : has_radius ? "~tread"
+                                        : "~tread and "
+                                          "~wheel_radius") +
                " not set, and the geometry cannot be read from robot_description: " + urdf_error;
       return false;
     }
@@ -233,10 +236,10 @@ bool LegNode::loadParameters(std::string* error) {
       ROS_WARN("robot_description: the wheels have different radii (%g, %g); using their mean",
                geometry.left_radius, geometry.right_radius);
     }
-    ROS_INFO("Geometry from robot_description: tread %.6g m (between '%s' and '%s'), wheel "
-             "radius %.6g m",
-             o.leg.tread, o.left_wheel_joint.c_str(), o.right_wheel_joint.c_str(),
-             o.leg.wheel_radius);
+    ROS_INFO(
+        "Geometry from robot_description: tread %.6g m (between '%s' and '%s'), wheel "
+        "radius %.6g m",
+        o.leg.tread, o.left_wheel_joint.c_str(), o.right_wheel_joint.c_str(), o.leg.wheel_radius);
   }
   const std::string problem = o.leg.validate();
   if (!problem.empty()) {
@@ -250,19 +253,20 @@ bool LegNode::loadParameters(std::string* error) {
 bool LegNode::loadDriver(std::string* error) {
   try {
     loader_ = std::make_unique<pluginlib::ClassLoader<WheelDriver>>("yamabico_leg",
-                                                                   "yamabico_leg::WheelDriver");
+                                                                    "yamabico_leg::WheelDriver");
     driver_ = loader_->createInstance(options_.driver);
   } catch (const pluginlib::PluginlibException& e) {
     std::string declared;
     if (loader_) {
       for (const auto& name : loader_->getDeclaredClasses()) declared += " " + name;
     }
-    *error = "cannot load the wheel driver ~driver '" + options_.driver + "' (declared:" +
-             declared + "): " + e.what();
+    *error = "cannot load the wheel driver ~driver '" + options_.driver +
+             "' (declared:" + declared + "): " + e.what();
     return false;
   }
   driver_->setTimeOrigin(ros_origin_);
   ros::NodeHandle driver_nh(private_nh_, driver_->parameterNamespace());
+  prediction_interval_ = options_.prediction_min_interval;
   std::string driver_error;
   if (!driver_->init(nh_, driver_nh, options_.leg, &driver_error)) {
     *error = "the wheel driver '" + options_.driver + "' failed to initialise: " + driver_error;
@@ -318,15 +322,15 @@ bool LegNode::start(std::string* error) {
 
   const char* clock_names[] = {"wall (steady) clock", "simulated time (/clock)",
                                "simulated time, /clock driven by this node"};
-  ROS_INFO("leg_node: driver %s, tread %.4g m, wheel radius %.4g m, control %.4g Hz on %s%s, "
-           "odom %.4g Hz, status %.4g Hz, frames %s -> %s%s",
-           options_.driver.c_str(), options_.leg.tread, options_.leg.wheel_radius,
-           options_.leg.control_rate, clock_names[static_cast<int>(clock_mode_)],
-           clock_mode_ == ClockMode::kDriven
-               ? (" x" + std::to_string(options_.realtime_factor)).c_str()
-               : "",
-           options_.odom_rate, options_.status_rate, options_.odom_frame.c_str(),
-           options_.base_frame.c_str(), options_.publish_tf ? " (tf)" : " (no tf)");
+  ROS_INFO(
+      "leg_node: driver %s, tread %.4g m, wheel radius %.4g m, control %.4g Hz on %s%s, "
+      "odom %.4g Hz, status %.4g Hz, frames %s -> %s%s",
+      options_.driver.c_str(), options_.leg.tread, options_.leg.wheel_radius,
+      options_.leg.control_rate, clock_names[static_cast<int>(clock_mode_)],
+      clock_mode_ == ClockMode::kDriven ? (" x" + std::to_string(options_.realtime_factor)).c_str()
+                                        : "",
+      options_.odom_rate, options_.status_rate, options_.odom_frame.c_str(),
+      options_.base_frame.c_str(), options_.publish_tf ? " (tf)" : " (no tf)");
   return true;
 }
 
@@ -345,9 +349,8 @@ void LegNode::advertise() {
 
   command_subscriber_ = nh_.subscribe("leg/command", 100000, &LegNode::commandCallback, this,
                                       ros::TransportHints().tcpNoDelay());
-  command_text_subscriber_ = nh_.subscribe("leg/command_text", 10000,
-                                           &LegNode::commandTextCallback, this,
-                                           ros::TransportHints().tcpNoDelay());
+  command_text_subscriber_ = nh_.subscribe("leg/command_text", 10000, &LegNode::commandTextCallback,
+                                           this, ros::TransportHints().tcpNoDelay());
   services_.push_back(nh_.advertiseService("leg/execute", &LegNode::executeService, this));
   services_.push_back(nh_.advertiseService("leg/get", &LegNode::getService, this));
   services_.push_back(nh_.advertiseService("leg/update", &LegNode::updateService, this));
@@ -373,11 +376,12 @@ void LegNode::stop() {
   publish_queue_.stop();
   // Let roscpp's transport threads deliver those last replies.
   if (busy && ros::ok()) ros::WallDuration(0.2).sleep();
-  ROS_INFO("leg_node: %lu ticks, %lu skipped; longest tick %.3f ms, longest prediction %.3f ms, "
-           "latest tick start %.3f ms after schedule; publish queue depth max %zu",
-           static_cast<unsigned long>(ticks_), static_cast<unsigned long>(skipped_ticks_),
-           1e3 * max_tick_seconds_, 1e3 * max_prediction_seconds_, 1e3 * max_lateness_,
-           publish_queue_.maxDepth());
+  ROS_INFO(
+      "leg_node: %lu ticks, %lu skipped; longest tick %.3f ms, longest prediction %.3f ms, "
+      "latest tick start %.3f ms after schedule; publish queue depth max %zu",
+      static_cast<unsigned long>(ticks_), static_cast<unsigned long>(skipped_ticks_),
+      1e3 * max_tick_seconds_, 1e3 * max_prediction_seconds_, 1e3 * max_lateness_,
+      publish_queue_.maxDepth());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -419,8 +423,8 @@ void LegNode::controlLoop() {
         late = secondsSince(wall_origin_) - t;
         break;
       case ClockMode::kDriven:
-        late = (secondsSince(wall_origin_) - t / options_.realtime_factor) *
-               options_.realtime_factor;
+        late =
+            (secondsSince(wall_origin_) - t / options_.realtime_factor) * options_.realtime_factor;
         break;
       case ClockMode::kSimulated:
         late = (ros::Time::now() - stamp(t)).toSec();
@@ -457,9 +461,10 @@ void LegNode::tick(double t) {
   ++ticks_;
   if (auto fault = tap_->takeFault()) {
     if (!driver_faulted_) {
-      ROS_ERROR("leg_node: wheel driver fault (%s): the executing command is ABORTED, the "
-                "queue CANCELLED and the wheels commanded to rest",
-                fault->c_str());
+      ROS_ERROR(
+          "leg_node: wheel driver fault (%s): the executing command is ABORTED, the "
+          "queue CANCELLED and the wheels commanded to rest",
+          fault->c_str());
     } else {
       ROS_ERROR_THROTTLE(5.0, "leg_node: wheel driver still faulty (%s)", fault->c_str());
     }
@@ -527,23 +532,35 @@ void LegNode::publishOdometry(double /*t*/) {
     joints = toJointState(tap_->lastReading(), stamp(tap_->lastReading().time),
                           options_.left_wheel_joint, options_.right_wheel_joint);
   }
-  publish_queue_.push([this, odom = std::move(odom), transform = std::move(transform),
-                       joints = std::move(joints)] {
-    odom_publisher_.publish(odom);
-    if (transform) tf_broadcaster_->sendTransform(*transform);
-    if (joints) joint_state_publisher_.publish(*joints);
-  });
+  publish_queue_.push(
+      [this, odom = std::move(odom), transform = std::move(transform), joints = std::move(joints)] {
+        odom_publisher_.publish(odom);
+        if (transform) tf_broadcaster_->sendTransform(*transform);
+        if (joints) joint_state_publisher_.publish(*joints);
+      });
 }
 
 void LegNode::updatePrediction(double t) {
-  if (!prediction_dirty_ || t - last_prediction_ < options_.prediction_min_interval) return;
+  if (!prediction_dirty_ || t - last_prediction_ < prediction_interval_) return;
   prediction_dirty_ = false;
   last_prediction_ = t;
   const auto start = SteadyClock::now();
   std::vector<core::PathSample> prediction =
       engine_->busy() ? engine_->predictPath(options_.prediction_horizon, options_.prediction_step)
                       : std::vector<core::PathSample>{};
-  max_prediction_seconds_ = std::max(max_prediction_seconds_, secondsSince(start));
+  const double seconds = secondsSince(start);
+  max_prediction_seconds_ = std::max(max_prediction_seconds_, seconds);
+  // The prediction runs on the control thread (it copies the live engine). When it takes longer
+  // than a control period, predict less often so that the loop keeps its period.
+  if (seconds > period_) {
+    prediction_interval_ = std::min(10.0, 2.0 * std::max(prediction_interval_, seconds));
+    ROS_WARN_THROTTLE(10.0,
+                      "leg_node: predicting the path took %.1f ms (control period %.1f ms);"
+                      " predicting at most every %.2f s",
+                      1e3 * seconds, 1e3 * period_, prediction_interval_);
+  } else {
+    prediction_interval_ = options_.prediction_min_interval;
+  }
   if (prediction.empty() && prediction_empty_) return;
   prediction_empty_ = prediction.empty();
   const ros::Time when = stamp(t);
@@ -659,8 +676,8 @@ bool LegNode::getService(Get::Request& request, Get::Response& response) {
   const auto variable = core::variableFromName(request.variable);
   if (!variable) {
     response.success = false;
-    response.message = "unknown variable '" + request.variable + "'; expected one of " +
-                       kVariableList;
+    response.message =
+        "unknown variable '" + request.variable + "'; expected one of " + kVariableList;
     return true;
   }
   core::ControlCommand command;
@@ -803,30 +820,31 @@ visualization_msgs::MarkerArray LegNode::buildMarkers(const ros::Time& when) con
                    const std_msgs::ColorRGBA& c) {
     visualization_msgs::Marker m = base(ns, id, visualization_msgs::Marker::ARROW);
     m.pose = toPoseStamped(s, when, options_.odom_frame).pose;
-    m.scale.x = 0.15;  // length
-    m.scale.y = 0.025;
-    m.scale.z = 0.025;
+    m.scale.x = 0.2;   // length
+    m.scale.y = 0.07;  // width: wider than the path line, so it shows beside it
+    m.scale.z = 0.07;
     m.color = c;
     return m;
   };
 
-  visualization_msgs::Marker steady = base("travelled_steady", 0,
-                                           visualization_msgs::Marker::LINE_LIST);
-  visualization_msgs::Marker transient = base("travelled_transient", 0,
-                                              visualization_msgs::Marker::LINE_LIST);
-  steady.scale.x = transient.scale.x = 0.012;
+  visualization_msgs::Marker steady =
+      base("travelled_steady", 0, visualization_msgs::Marker::LINE_LIST);
+  visualization_msgs::Marker transient =
+      base("travelled_transient", 0, visualization_msgs::Marker::LINE_LIST);
+  steady.scale.x = transient.scale.x = 0.03;
   steady.color = color(0.15f, 0.45f, 1.0f);
   transient.color = color(1.0f, 0.45f, 0.0f);
   int arrows = 0;
   for (std::size_t i = 0; i < travelled_.size(); ++i) {
     const core::PathSample& s = travelled_[i];
     if (s.command_start) {
-      array.markers.push_back(arrow("command_starts", arrows++, s, color(0.1f, 0.75f, 0.1f)));
+      array.markers.push_back(arrow("command_starts", arrows++, s, color(0.2f, 0.9f, 0.2f)));
     }
     if (i + 1 < travelled_.size()) {
       visualization_msgs::Marker& line = s.transient ? transient : steady;
-      line.points.push_back(point(s));
-      line.points.push_back(point(travelled_[i + 1]));
+      const double z = s.transient ? 0.05 : 0.045;  // above the arrows (head radius 0.035)
+      line.points.push_back(point(s, z));
+      line.points.push_back(point(travelled_[i + 1], z));
     }
   }
   if (!steady.points.empty()) array.markers.push_back(steady);
@@ -834,9 +852,9 @@ visualization_msgs::MarkerArray LegNode::buildMarkers(const ros::Time& when) con
 
   if (predicted_.size() >= 2) {
     visualization_msgs::Marker line = base("predicted", 0, visualization_msgs::Marker::LINE_STRIP);
-    line.scale.x = 0.008;
+    line.scale.x = 0.015;
     line.color = color(0.8f, 0.2f, 0.85f, 0.8f);
-    for (const core::PathSample& s : predicted_) line.points.push_back(point(s));
+    for (const core::PathSample& s : predicted_) line.points.push_back(point(s, 0.04));
     array.markers.push_back(line);
     int predicted_arrows = 0;
     for (const core::PathSample& s : predicted_) {

@@ -24,13 +24,13 @@
 #include <vector>
 
 #include <nav_msgs/Path.h>
-#include <pluginlib/class_loader.hpp>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_loader.hpp>
 
 #include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
@@ -98,15 +98,15 @@ struct LegNodeOptions {
   CovarianceDiagonal pose_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-3}};
   CovarianceDiagonal twist_covariance{{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-3}};
   // Visualisation (extensions of SPEC 5, documented in the README).
-  double path_rate = 2.0;                 // Hz, leg/path and leg/markers
-  int path_max_poses = 20000;             // travelled path kept (oldest dropped)
-  double prediction_horizon = 120.0;      // s, predicted path of the queue
-  double prediction_step = 0.05;          // s
-  double prediction_min_interval = 0.2;   // s of robot time between two predictions
+  double path_rate = 2.0;                // Hz, leg/path and leg/markers
+  int path_max_poses = 20000;            // travelled path kept (oldest dropped)
+  double prediction_horizon = 60.0;      // s, predicted path of the queue
+  double prediction_step = 0.05;         // s
+  double prediction_min_interval = 0.2;  // s of robot time between two predictions
   // Time.
-  bool drive_clock = false;       // with use_sim_time: publish /clock ourselves
-  double realtime_factor = 1.0;   // simulated seconds per wall second when driving /clock
-  double request_timeout = 2.0;   // s (wall) a service waits for the control loop
+  bool drive_clock = false;      // with use_sim_time: publish /clock ourselves
+  double realtime_factor = 1.0;  // simulated seconds per wall second when driving /clock
+  double request_timeout = 2.0;  // s (wall) a service waits for the control loop
 };
 
 class LegNode {
@@ -181,7 +181,7 @@ class LegNode {
 
   // Time.
   ClockMode clock_mode_ = ClockMode::kWall;
-  ros::Time ros_origin_;                            // ROS time of engine time 0
+  ros::Time ros_origin_;                               // ROS time of engine time 0
   std::chrono::steady_clock::time_point wall_origin_;  // steady time of engine time 0
   double period_ = 0.01;
   double next_status_ = 0.0;
@@ -189,6 +189,7 @@ class LegNode {
   double next_path_ = 0.0;
   bool prediction_dirty_ = true;
   double last_prediction_ = -1e9;
+  double prediction_interval_ = 0.2;  // s of robot time; grows when predictions are slow
   bool prediction_empty_ = true;
 
   // Loop statistics (control thread; read after stop()).

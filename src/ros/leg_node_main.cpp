@@ -21,7 +21,11 @@ int main(int argc, char** argv) {
   yamabico_leg::LegNode node{ros::NodeHandle(), ros::NodeHandle("~")};
   std::string error;
   if (!node.start(&error)) {
+    // Give /rosout a moment to connect so that the error reaches rosout_agg and rqt_console too,
+    // not only this process's output.
+    ros::WallDuration(1.0).sleep();
     ROS_FATAL("leg_node: %s", error.c_str());
+    ros::WallDuration(0.5).sleep();
     ros::shutdown();
     return 1;
   }

@@ -83,8 +83,7 @@ Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string&
   return msg;
 }
 
-bool fromRos(const TerminatingCondition& msg, core::TerminatingCondition* out,
-             std::string* error) {
+bool fromRos(const TerminatingCondition& msg, core::TerminatingCondition* out, std::string* error) {
   core::TerminatingCondition condition;
   switch (msg.kind) {
     case TerminatingCondition::VARIABLE: {

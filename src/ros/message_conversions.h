@@ -49,8 +49,7 @@ geometry_msgs::TransformStamped toTransform(const core::LegStatus& status, const
                                             const std::string& base_frame);
 // Wheel angles (rad) and velocities (rad/s) as reported by the driver.
 sensor_msgs::JointState toJointState(const core::WheelReading& reading, const ros::Time& stamp,
-                                     const std::string& left_joint,
-                                     const std::string& right_joint);
+                                     const std::string& left_joint, const std::string& right_joint);
 geometry_msgs::PoseStamped toPoseStamped(const core::PathSample& sample, const ros::Time& stamp,
                                          const std::string& frame);
 

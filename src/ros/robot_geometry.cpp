@@ -34,11 +34,16 @@ std::string jointList(const urdf::Model& model) {
 
 const char* geometryName(int type) {
   switch (type) {
-    case urdf::Geometry::SPHERE: return "sphere";
-    case urdf::Geometry::BOX: return "box";
-    case urdf::Geometry::CYLINDER: return "cylinder";
-    case urdf::Geometry::MESH: return "mesh";
-    default: return "unknown shape";
+    case urdf::Geometry::SPHERE:
+      return "sphere";
+    case urdf::Geometry::BOX:
+      return "box";
+    case urdf::Geometry::CYLINDER:
+      return "cylinder";
+    case urdf::Geometry::MESH:
+      return "mesh";
+    default:
+      return "unknown shape";
   }
 }
 
@@ -97,8 +102,8 @@ bool wheelGeometryFromUrdf(const std::string& urdf_xml, const std::string& left_
       return false;
     }
     if (joint->type != urdf::Joint::CONTINUOUS && joint->type != urdf::Joint::REVOLUTE) {
-      *error = "robot_description: wheel joint '" + *name +
-               "' is not a continuous (or revolute) joint";
+      *error =
+          "robot_description: wheel joint '" + *name + "' is not a continuous (or revolute) joint";
       return false;
     }
   }

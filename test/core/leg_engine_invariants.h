@@ -8,7 +8,7 @@
 // Use: wrap the simulator in a CheckingDriver, give it to the engine, and tell the checker about
 // each call: beginTick(t) / afterTick(...) around engine.tick(t), afterExecute(...) after
 // engine.execute(text), beforeAbort() / afterAbort(...) around engine.abort(), finish(...) at the
-// end. Violations are collected by invariant name (kInvariantNames) and, when set, reported to
+// end. Violations are collected by invariant name (invariantNames()) and, when set, reported to
 // `on_violation` as they happen.
 #pragma once
 
@@ -64,8 +64,11 @@ inline const std::vector<std::string>& invariantNames() {
       "rejected-text",         // a rejected text runs nothing; valid texts are accepted
       "queue-commands",        // terminate / cancel / set / reset acknowledged with their effect
       "values",                // get / update replies consistent with the status
+      "update-exact",          // update (v, x) leaves v exactly x (paper: sets XX to 0)
       "parse",                 // the ACCEPTED command is the command that was written
       "odometry",              // ideal simulator, no update: the status is the true pose
+      "offsets",               // XXO = XX - x0 against the latch of the last command started
+      "reply-status",          // a reply's status names the command executing at its instant
   };
   return names;
 }
@@ -89,14 +92,22 @@ inline std::string statusText(const LegStatus& s) {
 
 inline const char* kindName(Reply::Kind kind) {
   switch (kind) {
-    case Reply::Kind::kAccepted: return "ACCEPTED";
-    case Reply::Kind::kStarted: return "STARTED";
-    case Reply::Kind::kTerminated: return "TERMINATED";
-    case Reply::Kind::kCancelled: return "CANCELLED";
-    case Reply::Kind::kAborted: return "ABORTED";
-    case Reply::Kind::kValue: return "VALUE";
-    case Reply::Kind::kSignal: return "SIGNAL";
-    case Reply::Kind::kError: return "ERROR";
+    case Reply::Kind::kAccepted:
+      return "ACCEPTED";
+    case Reply::Kind::kStarted:
+      return "STARTED";
+    case Reply::Kind::kTerminated:
+      return "TERMINATED";
+    case Reply::Kind::kCancelled:
+      return "CANCELLED";
+    case Reply::Kind::kAborted:
+      return "ABORTED";
+    case Reply::Kind::kValue:
+      return "VALUE";
+    case Reply::Kind::kSignal:
+      return "SIGNAL";
+    case Reply::Kind::kError:
+      return "ERROR";
   }
   return "?";
 }
@@ -297,8 +308,8 @@ struct DeferredSpec {
 };
 
 struct TextExpectation {
-  bool valid = true;                  // written to be accepted (unless the FIFO is full)
-  std::vector<MotionSpec> motions;    // in order
+  bool valid = true;                   // written to be accepted (unless the FIFO is full)
+  std::vector<MotionSpec> motions;     // in order
   std::vector<DeferredSpec> deferred;  // in order
   std::size_t gets = 0;
 };
@@ -327,29 +338,45 @@ class Checker {
  public:
   struct Stats {
     std::size_t accepted = 0, started = 0, terminated = 0, by_condition = 0, exact_checked = 0,
-                cancelled = 0, aborted = 0, signals = 0, rejected = 0, ticks = 0;
+                overshoot_checked = 0, cancelled = 0, aborted = 0, signals = 0, rejected = 0,
+                ticks = 0;
   };
 
   explicit Checker(const LegParameters& p) : p_(p) {}
 
   // Called with (invariant, message) for every violation as it is found.
   std::function<void(const std::string&, const std::string&)> on_violation;
-  // Invariants not to check (e.g. a fuzzing run that goes past known findings).
+  // Invariants not to check (e.g. a fuzzing run that goes past known findings); a violation of
+  // one of them is only counted (skipped()).
   std::set<std::string> skip;
   // The odometry check needs an ideal simulator; off by default.
   bool check_odometry = false;
-  std::string context;  // prefixed to messages ("tick 12 t=0.12")
+  std::string context;  // prefixed to messages ("seed 12")
+  // Where the run is, prefixed to messages after `context` ("tick 40", "before tick 41"); cheap to
+  // set at every tick.
+  void at(const char* label, long tick) {
+    label_ = label;
+    tick_ = tick;
+  }
 
   const std::map<std::string, std::vector<std::string>>& violations() const { return violations_; }
   const std::map<std::string, std::size_t>& counts() const { return counts_; }
   const Stats& stats() const { return stats_; }
   bool ok() const { return counts_.empty(); }
 
+  const std::map<std::string, std::size_t>& skipped() const { return skipped_; }
+
   void fail(const std::string& invariant, const std::string& message) {
-    if (skip.count(invariant)) return;
+    if (skip.count(invariant)) {
+      ++skipped_[invariant];
+      return;
+    }
     ++counts_[invariant];
     std::vector<std::string>& v = violations_[invariant];
-    const std::string text = context.empty() ? message : "[" + context + "] " + message;
+    std::string where = context;
+    if (label_)
+      where += (where.empty() ? "" : " ") + std::string(label_) + " " + std::to_string(tick_);
+    const std::string text = where.empty() ? message : "[" + where + "] " + message;
     if (v.size() < 4) v.push_back(text);
     if (on_violation) on_violation(invariant, text);
   }
@@ -513,16 +540,16 @@ class Checker {
         fail("rejected-text", "a rejected text returned ids or values");
       }
       if (!sameStatus(before, engine.status())) {
-        fail("rejected-text", "a rejected text changed the status: " + statusText(before) +
-                                  " -> " + statusText(engine.status()));
+        fail("rejected-text", "a rejected text changed the status: " + statusText(before) + " -> " +
+                                  statusText(engine.status()));
       }
       if (busy_before != engine.busy()) fail("rejected-text", "a rejected text changed busy()");
       if (expect && expect->valid) {
         const bool fifo = result.message.find("FIFO") != std::string::npos;
         if (!fifo || outstanding_before + expect->motions.size() <= p_.fifo_capacity) {
-          fail("rejected-text", "a valid text was rejected: " + result.message +
-                                    " (outstanding " + std::to_string(outstanding_before) +
-                                    ", capacity " + std::to_string(p_.fifo_capacity) + ")");
+          fail("rejected-text", "a valid text was rejected: " + result.message + " (outstanding " +
+                                    std::to_string(outstanding_before) + ", capacity " +
+                                    std::to_string(p_.fifo_capacity) + ")");
         }
       }
     }
@@ -557,15 +584,15 @@ class Checker {
       for (uint32_t id = 1; id <= before && id <= commands_.size(); ++id) {
         const Record& c = commands_[id - 1];
         if (!c.started && !c.final) {
-          fail("queue-commands", "command " + std::to_string(id) +
-                                     " accepted before a cancel still waits after it");
+          fail("queue-commands",
+               "command " + std::to_string(id) + " accepted before a cancel still waits after it");
         }
       }
     }
     cancel_checks_.clear();
     if (expected_start_) {
-      fail("queue-commands", "terminate did not start waiting command " +
-                                 std::to_string(*expected_start_));
+      fail("queue-commands",
+           "terminate did not start waiting command " + std::to_string(*expected_start_));
       expected_start_.reset();
     }
 
@@ -719,7 +746,29 @@ class Checker {
 
   bool validId(uint32_t id) const { return id >= 1 && id <= commands_.size(); }
 
+  // SPEC 2: the offsets are against the references latched at the start of the most recent
+  // command (as the STARTED replies tell) that affects them; update moves both.
+  void checkOffsets(const LegStatus& s, const std::string& what) {
+    const double parts[4][3] = {{s.xxo, s.xx, latch_[0]},
+                                {s.yyo, s.yy, latch_[1]},
+                                {s.ddo, s.dd, latch_[2]},
+                                {s.sso, s.ss, latch_[3]}};
+    static const char* names[4] = {"XXO", "YYO", "DDO", "SSO"};
+    for (int i = 0; i < 4; ++i) {
+      const double expected = parts[i][1] - parts[i][2];
+      if (std::abs(parts[i][0] - expected) > tolerance(parts[i][1], parts[i][2])) {
+        fail("offsets", what + ": " + names[i] + " = " + num(parts[i][0]) + ", but " + names[i] +
+                            " - " + names[i] +
+                            "'s reference latched by the last "
+                            "command started = " +
+                            num(expected) + "; status " + statusText(s));
+        return;
+      }
+    }
+  }
+
   void checkStatus(const LegStatus& s, const char* what) {
+    if (statusFinite(s)) checkOffsets(s, what);
     if (statusHasNaN(s)) {
       fail("nan", std::string(what) + " has NaN: " + statusText(s));
     } else if (!statusFinite(s)) {
@@ -773,9 +822,9 @@ class Checker {
       switch (cond.kind) {
         case ConditionSpec::kStraight:
           if (std::abs(st.vr - st.vl) < 0.5 * kStraightTolerance) {
-            fail("condition-not-missed", "command " + std::to_string(id) +
-                                             " until STR still runs at VR - VL = " +
-                                             num(st.vr - st.vl));
+            fail("condition-not-missed",
+                 "command " + std::to_string(id) +
+                     " until STR still runs at VR - VL = " + num(st.vr - st.vl));
           }
           break;
         case ConditionSpec::kConstantSpeed:
@@ -792,14 +841,15 @@ class Checker {
           const double v0 = conditionValue(cond, m, c.start_status);
           const double v = conditionValue(cond, m, st);
           const int side = sideOf(v0, cond.value);
-          const double tol = tolerance(v, cond.value);
+          // `and stop` begun inside its braking distance rolls past the target by that much.
+          const double tol = tolerance(v, cond.value) + stopOvershoot(c);
           if (side == 0 || side * (v - cond.value) > tol) {
             const std::string name =
                 cond.kind == ConditionSpec::kSpeed ? std::string("speed") : cond.variable;
-            fail("condition-not-missed",
-                 "command " + std::to_string(id) + " '" + m.operation + " ... until " + name +
-                     " = " + num(cond.value) + "' (started at " + num(v0) + ") still runs at " +
-                     name + " = " + num(v));
+            fail("condition-not-missed", "command " + std::to_string(id) + " '" + m.operation +
+                                             " ... until " + name + " = " + num(cond.value) +
+                                             "' (started at " + num(v0) + ") still runs at " +
+                                             name + " = " + num(v));
           }
         }
       }
@@ -814,12 +864,50 @@ class Checker {
     }
   }
 
+  // `and stop` (SPEC 4.6, doc/semantics.md): the braking never exceeds `acceleration`, so a
+  // command that starts inside its braking distance brakes at once and comes to rest past its
+  // target. By how much follows from the wheel speeds at its start (paper 2.2.1 (4): uniform
+  // deceleration; synchronized: both wheels to rest together, the faster at `acceleration`;
+  // independent: each at `acceleration`). 0 when it can stop on the target.
+  double stopOvershoot(const Record& c) const {
+    if (!c.spec || !c.spec->stop || c.spec->until.size() != 1) return 0.0;
+    const ConditionSpec& cond = c.spec->until.front();
+    if (cond.kind != ConditionSpec::kVariable) return 0.0;
+    const double v0 = conditionValue(cond, *c.spec, c.start_status);
+    const int side = sideOf(v0, cond.value);
+    if (side == 0) return 0.0;
+    const double vr = c.start_status.vr, vl = c.start_status.vl, a = p_.acceleration;
+    double dr, dl;
+    if (p_.transient == TransientMode::kSynchronized) {
+      const double t = std::max(std::abs(vr), std::abs(vl)) / a;
+      dr = 0.5 * vr * t;
+      dl = 0.5 * vl * t;
+    } else {
+      dr = 0.5 * vr * std::abs(vr) / a;
+      dl = 0.5 * vl * std::abs(vl) / a;
+    }
+    const bool angle = cond.variable[0] == 'D';
+    const double displacement = angle ? (dr - dl) / p_.tread : 0.5 * (dr + dl);
+    return std::max(0.0, side * displacement - side * (cond.value - v0));
+  }
+
   void checkTerminated(const Reply& r, Record& c) {
     ++stats_.terminated;
     if (r.detail == "terminate") return;
     if (!c.spec) return;
     const MotionSpec& m = *c.spec;
-    const std::optional<ConditionSpec> named = parseConditionDetail(r.detail);
+    // "SSO = 0.1 (and stop: at rest 0.15 past the target: ...)": the condition, and the miss.
+    std::string detail = r.detail;
+    std::optional<double> reported_miss;
+    bool reported_past = false;
+    const std::size_t note = detail.find(" (and stop: at rest ");
+    if (note != std::string::npos) {
+      const std::string rest = detail.substr(note + std::string(" (and stop: at rest ").size());
+      reported_miss = std::strtod(rest.c_str(), nullptr);
+      reported_past = rest.find(" past the target") != std::string::npos;
+      detail = detail.substr(0, note);
+    }
+    const std::optional<ConditionSpec> named = parseConditionDetail(detail);
     if (!named) {
       fail("terminated-condition", "TERMINATED detail '" + r.detail + "' names no condition");
       return;
@@ -827,8 +915,8 @@ class Checker {
     bool found = false;
     for (const ConditionSpec& cond : m.until) found = found || sameCondition(cond, *named);
     if (!found) {
-      fail("terminated-condition", "TERMINATED by '" + r.detail + "', not a condition of " +
-                                       std::to_string(r.command_id));
+      fail("terminated-condition",
+           "TERMINATED by '" + r.detail + "', not a condition of " + std::to_string(r.command_id));
       return;
     }
     ++stats_.by_condition;
@@ -850,7 +938,27 @@ class Checker {
     const double tol = tolerance(v, cond.value);
     const bool jumped = cond.kind == ConditionSpec::kVariable && isAbsolute(cond.variable) &&
                         c.updated.count(cond.variable);
-    if (!jumped) {
+    const double overshoot = jumped ? 0.0 : stopOvershoot(c);
+    if (reported_miss && (!m.stop || jumped || overshoot <= kValueTolerance || !reported_past)) {
+      fail("terminated-condition", who + ": 'and stop' reports a miss of " + num(*reported_miss) +
+                                       ", the start speeds give " + num(overshoot) +
+                                       " past the target");
+    }
+    if (!jumped && overshoot > kValueTolerance) {
+      // Rest past the target by the braking distance left over at the start.
+      ++stats_.overshoot_checked;
+      const double expected = cond.value + sideOf(v0, cond.value) * overshoot;
+      if (std::abs(v - expected) > tolerance(v, expected) + 1e-12 * overshoot) {
+        fail("terminated-condition",
+             who + ": started inside its braking distance, it should rest " + num(overshoot) +
+                 " past the target, at " + num(expected) + ", not " + num(v));
+      }
+      if (!reported_miss ||
+          std::abs(*reported_miss - overshoot) > 1e-5 * overshoot + kValueTolerance) {
+        fail("terminated-condition",
+             who + ": the detail does not report the miss of " + num(overshoot));
+      }
+    } else if (!jumped) {
       ++stats_.exact_checked;
       if (std::abs(v - cond.value) > tol) {
         fail("terminated-condition",
@@ -860,9 +968,9 @@ class Checker {
       // An update moved the value: it must have reached the target from its start side.
       const int side = sideOf(v0, cond.value);
       if (side != 0 && side * (v - cond.value) < -tol) {
-        fail("terminated-condition",
-             who + ": after an update of " + cond.variable + " the value " + num(v) +
-                 " has not reached " + num(cond.value) + " from the start value " + num(v0));
+        fail("terminated-condition", who + ": after an update of " + cond.variable + " the value " +
+                                         num(v) + " has not reached " + num(cond.value) +
+                                         " from the start value " + num(v0));
       }
     }
     // `and stop` (SPEC 4.6) ends at rest, unless satisfied at its start.
@@ -873,21 +981,32 @@ class Checker {
   }
 
   void processReply(const Reply& r) {
-    const std::string what = replyText(r);
+    const auto what = [&r] { return replyText(r); };
+    // The status of a reply is the leg status at its instant (SPEC 5): the command it names as
+    // executing is the reply's own for STARTED and final replies, else the one executing then.
+    const bool own = r.kind == Reply::Kind::kStarted || r.kind == Reply::Kind::kTerminated ||
+                     r.kind == Reply::Kind::kAborted;
+    const uint32_t executing_then = own ? r.command_id : executing_;
+    const bool current_status = r.status.command_id == executing_then;
+    if (!current_status) {
+      fail("reply-status", "the status says " + std::to_string(r.status.command_id) +
+                               " executes, the replies say " + std::to_string(executing_then) +
+                               ": " + what());
+    }
     if (statusHasNaN(r.status) || std::isnan(r.value) || std::isnan(r.time)) {
-      fail("nan", "reply with NaN: " + what);
+      fail("nan", "reply with NaN: " + what());
     } else if (!statusFinite(r.status) || !finite(r.value) || !finite(r.time)) {
-      fail("nan", "reply not finite: " + what);
+      fail("nan", "reply not finite: " + what());
     }
     if (std::abs(r.status.vr) > p_.max_wheel_speed + kSpeedTolerance ||
         std::abs(r.status.vl) > p_.max_wheel_speed + kSpeedTolerance) {
-      fail("wheel-speed", "reply status: " + what);
+      fail("wheel-speed", "reply status: " + what());
     }
     if (r.time < last_reply_time_ - kTimeTolerance) {
-      fail("reply-time", "reply time goes back from " + num(last_reply_time_) + ": " + what);
+      fail("reply-time", "reply time goes back from " + num(last_reply_time_) + ": " + what());
     }
     if (r.time > now_ + kTimeTolerance + 4e-16 * std::abs(now_)) {
-      fail("reply-time", "reply from the future (now " + num(now_) + "): " + what);
+      fail("reply-time", "reply from the future (now " + num(now_) + "): " + what());
     }
     last_reply_time_ = std::max(last_reply_time_, r.time);
     const uint32_t id = r.command_id;
@@ -898,26 +1017,26 @@ class Checker {
           break;
         }
         ++stats_.accepted;
-        if (!in_execute_) fail("ids", "ACCEPTED outside execute: " + what);
+        if (!in_execute_) fail("ids", "ACCEPTED outside execute: " + what());
         if (id != commands_.size() + 1) {
-          fail("ids", "ACCEPTED id " + std::to_string(id) + " after " +
-                          std::to_string(commands_.size()));
+          fail("ids",
+               "ACCEPTED id " + std::to_string(id) + " after " + std::to_string(commands_.size()));
         }
         while (commands_.size() < id) commands_.emplace_back();
         Record& c = commands_[id - 1];
         c.spec = parseDescription(r.detail);
-        if (!c.spec) fail("parse", "ACCEPTED detail is not a motion command: " + what);
+        if (!c.spec) fail("parse", "ACCEPTED detail is not a motion command: " + what());
         break;
       }
       case Reply::Kind::kStarted: {
         ++stats_.started;
         if (!validId(id)) {
-          fail("started", "STARTED for an id never accepted: " + what);
+          fail("started", "STARTED for an id never accepted: " + what());
           break;
         }
         Record& c = commands_[id - 1];
-        if (c.started) fail("started", "second STARTED: " + what);
-        if (c.final) fail("final-reply", "STARTED after the final reply: " + what);
+        if (c.started) fail("started", "second STARTED: " + what());
+        if (c.final) fail("final-reply", "STARTED after the final reply: " + what());
         if (id <= last_started_) {
           fail("started", "STARTED " + std::to_string(id) + " after STARTED " +
                               std::to_string(last_started_) + " (FIFO order)");
@@ -934,13 +1053,22 @@ class Checker {
             fail("queue-commands", "terminate started " + std::to_string(id) + ", not " +
                                        std::to_string(*expected_start_));
           } else if (std::abs(r.time - expected_start_time_) > kTimeTolerance) {
-            fail("queue-commands", "the command after a terminate started later: " + what);
+            fail("queue-commands", "the command after a terminate started later: " + what());
           }
           expected_start_.reset();
         }
         c.started = true;
         c.start_time = r.time;
         c.start_status = r.status;
+        if (c.spec) {  // the references this command latches (SPEC 2)
+          const std::string& op = c.spec->operation;
+          if (op != "spin") {
+            latch_[0] = r.status.xx;
+            latch_[1] = r.status.yy;
+            latch_[3] = r.status.ss;
+          }
+          if (op != "gostraight") latch_[2] = r.status.dd;
+        }
         last_started_ = std::max(last_started_, id);
         executing_ = id;
         if (c.spec) {
@@ -948,10 +1076,10 @@ class Checker {
           targets(*c.spec, p_, &rts, &lts, &top);
           const bool noted = r.detail.find("speed limit") != std::string::npos;
           if (top > p_.max_wheel_speed * (1 + 1e-12) && !noted) {
-            fail("targets", "STARTED of a speed-limited command without a note: " + what);
+            fail("targets", "STARTED of a speed-limited command without a note: " + what());
           }
           if (top < p_.max_wheel_speed * (1 - 1e-12) && noted) {
-            fail("targets", "STARTED says speed limited for targets " + num(top) + ": " + what);
+            fail("targets", "STARTED says speed limited for targets " + num(top) + ": " + what());
           }
         }
         break;
@@ -960,24 +1088,24 @@ class Checker {
       case Reply::Kind::kAborted:
       case Reply::Kind::kCancelled: {
         if (!validId(id)) {
-          fail("final-reply", "final reply for an id never accepted: " + what);
+          fail("final-reply", "final reply for an id never accepted: " + what());
           break;
         }
         Record& c = commands_[id - 1];
         if (c.final) {
-          fail("final-reply", "second final reply: " + what);
+          fail("final-reply", "second final reply: " + what());
           break;
         }
         c.final = true;
         if (r.kind == Reply::Kind::kCancelled) {
           ++stats_.cancelled;
-          if (c.started) fail("final-reply", "CANCELLED after STARTED: " + what);
+          if (c.started) fail("final-reply", "CANCELLED after STARTED: " + what());
           break;
         }
         if (!c.started) {
-          fail("final-reply", std::string(kindName(r.kind)) + " without STARTED: " + what);
+          fail("final-reply", std::string(kindName(r.kind)) + " without STARTED: " + what());
         } else if (r.time < c.start_time - kTimeTolerance) {
-          fail("final-reply", "final reply before its STARTED: " + what);
+          fail("final-reply", "final reply before its STARTED: " + what());
         }
         if (executing_ != id) {
           fail("final-reply", std::string(kindName(r.kind)) + " for " + std::to_string(id) +
@@ -989,7 +1117,7 @@ class Checker {
           if (r.kind != Reply::Kind::kTerminated || r.detail != "terminate" ||
               std::abs(r.time - *c.must_terminate_at) > kTimeTolerance) {
             fail("queue-commands", "terminate at " + num(*c.must_terminate_at) +
-                                       " did not end the executing command: " + what);
+                                       " did not end the executing command: " + what());
           }
         }
         if (r.kind == Reply::Kind::kAborted) {
@@ -1011,8 +1139,10 @@ class Checker {
                         0.5 * kValueTolerance;
             }
             if (at_once) {
-              fail("condition-not-missed", "a condition satisfied at the start did not end it "
-                                           "at once: " + what);
+              fail("condition-not-missed",
+                   "a condition satisfied at the start did not end it "
+                   "at once: " +
+                       what());
             }
           }
         }
@@ -1022,28 +1152,33 @@ class Checker {
         ++stats_.signals;
         if (id != executing_) {
           fail("signals", "SIGNAL for " + std::to_string(id) + " while " +
-                              std::to_string(executing_) + " executes: " + what);
+                              std::to_string(executing_) + " executes: " + what());
         }
         const bool s = r.variable == "SSI";
         if (!s && r.variable != "DDI") {
-          fail("signals", "SIGNAL of unknown interval: " + what);
+          fail("signals", "SIGNAL of unknown interval: " + what());
           break;
         }
         Interval& iv = s ? ssi_ : ddi_;
         if (!iv.active) {
-          fail("signals", "SIGNAL while its interval is not set: " + what);
+          fail("signals", "SIGNAL while its interval is not set: " + what());
           break;
         }
+        // The signal's value is SS (DD) at its instant, as its status says; the spacing is
+        // checked on the status, which shares the tracker's coordinates across updates, so that
+        // one wrong value is reported once and not again at every later signal.
         const double at = s ? r.status.ss : r.status.dd;
         if (std::abs(r.value - at) > tolerance(r.value, at)) {
-          fail("signals", "SIGNAL value " + num(r.value) + " is not the status' " + num(at));
+          fail("signals", "SIGNAL value " + num(r.value) + " is not the status' " +
+                              (s ? "SS " : "DD ") + num(at) + ": " + what());
         }
         const double up = iv.ref + iv.d, down = iv.ref - iv.d;
-        const double expected = std::abs(r.value - up) <= std::abs(r.value - down) ? up : down;
-        if (std::abs(r.value - expected) > tolerance(r.value, expected)) {
-          fail("signals", "SIGNAL at " + num(r.value) + ", " + num(r.value - iv.ref) +
-                              " from the last (interval " + num(iv.d) + "): " + what);
-          iv.ref = r.value;
+        const double expected = std::abs(at - up) <= std::abs(at - down) ? up : down;
+        if (std::abs(at - expected) > tolerance(at, expected)) {
+          fail("signals", "SIGNAL at " + std::string(s ? "SS " : "DD ") + num(at) + ", " +
+                              num(at - iv.ref) + " from the last (interval " + num(iv.d) +
+                              "): " + what());
+          iv.ref = at;
         } else {
           iv.ref = expected;
         }
@@ -1053,12 +1188,15 @@ class Checker {
         processValue(r);
         break;
       case Reply::Kind::kError:
-        if (!in_execute_ || execute_success_) fail("rejected-text", "unexpected ERROR: " + what);
+        if (!in_execute_ || execute_success_) fail("rejected-text", "unexpected ERROR: " + what());
         break;
     }
     if (id != 0 && validId(id) && r.kind != Reply::Kind::kAccepted && !isFinal(r.kind) &&
         commands_[id - 1].final) {
-      fail("final-reply", "reply after the final reply: " + what);
+      fail("final-reply", "reply after the final reply: " + what());
+    }
+    if (statusFinite(r.status) && current_status) {
+      checkOffsets(r.status, kindName(r.kind) + std::string(" reply"));
     }
   }
 
@@ -1090,8 +1228,8 @@ class Checker {
     if (terminate) {
       if (executing_ != 0) {
         if (r.detail != "terminate") {
-          fail("queue-commands", "terminate with " + std::to_string(executing_) +
-                                     " executing says: " + r.detail);
+          fail("queue-commands",
+               "terminate with " + std::to_string(executing_) + " executing says: " + r.detail);
         }
         commands_[executing_ - 1].must_terminate_at = r.time;
         for (uint32_t id = executing_ + 1; id <= commands_.size(); ++id) {
@@ -1110,25 +1248,28 @@ class Checker {
   }
 
   void processValue(const Reply& r) {
-    const std::string what = replyText(r);
+    const auto what = [&r] { return replyText(r); };
     if (r.detail == "get") {
       const std::optional<double> v = field(r.status, r.variable);
       if (!v) {
-        fail("values", "get of unknown variable: " + what);
+        fail("values", "get of unknown variable: " + what());
       } else if (!sameDouble(*v, r.value)) {
-        fail("values", "get value differs from the status: " + what);
+        fail("values", "get value differs from the status: " + what());
       }
-      if (!in_execute_) fail("values", "get answered outside execute: " + what);
+      if (!in_execute_) fail("values", "get answered outside execute: " + what());
     } else if (r.detail == "update") {
-      if (!in_execute_) fail("values", "update answered outside execute: " + what);
+      if (!in_execute_) fail("values", "update answered outside execute: " + what());
       any_update_ = true;
       const std::optional<double> before = field(update_prev_, r.variable);
       const std::optional<double> after = field(r.status, r.variable);
       if (!before || !after || !isAbsolute(r.variable)) {
-        fail("values", "update of a variable that is not XX YY DD SS: " + what);
+        fail("values", "update of a variable that is not XX YY DD SS: " + what());
         return;
       }
-      if (!sameDouble(*after, r.value)) fail("values", "update not in the status: " + what);
+      if (!sameDouble(*after, r.value)) {
+        fail("update-exact", "the status after update has " + r.variable + " = " + num(*after) +
+                                 ", not the value written: " + what());
+      }
       const double delta = r.value - *before;
       // SPEC 2: a coordinate correction; the offsets do not jump.
       const std::string offset = r.variable + "O";
@@ -1138,6 +1279,7 @@ class Checker {
       }
       update_prev_ = r.status;
       if (r.variable == "SS") ssi_.ref += delta;
+      latch_[r.variable == "XX" ? 0 : r.variable == "YY" ? 1 : r.variable == "DD" ? 2 : 3] += delta;
       if (r.variable == "DD") ddi_.ref += delta;
       for (Record& c : commands_) {
         if (!c.final) c.updated.insert(r.variable);
@@ -1148,12 +1290,12 @@ class Checker {
       popDeferred(r.detail, &ignored);
       const bool s = r.variable == "SSI";
       if (!s && r.variable != "DDI") {
-        fail("values", "set/reset of unknown interval: " + what);
+        fail("values", "set/reset of unknown interval: " + what());
         return;
       }
       Interval& iv = s ? ssi_ : ddi_;
       if (r.detail == "set") {
-        if (!(r.value > 0.0)) fail("values", "set with interval <= 0: " + what);
+        if (!(r.value > 0.0)) fail("values", "set with interval <= 0: " + what());
         iv.active = true;
         iv.d = r.value;
         iv.ref = s ? r.status.ss : r.status.dd;
@@ -1161,7 +1303,7 @@ class Checker {
         iv.active = false;
       }
     } else {
-      fail("values", "VALUE reply of unknown kind: " + what);
+      fail("values", "VALUE reply of unknown kind: " + what());
     }
   }
 
@@ -1180,6 +1322,10 @@ class Checker {
   }
 
   LegParameters p_;
+  std::map<std::string, std::size_t> skipped_;
+  double latch_[4] = {0.0, 0.0, 0.0, 0.0};  // x0 y0 d0 s0 as the STARTED replies tell
+  const char* label_ = nullptr;
+  long tick_ = 0;
   std::map<std::string, std::vector<std::string>> violations_;
   std::map<std::string, std::size_t> counts_;
   Stats stats_;

@@ -977,6 +977,27 @@ INSTANTIATE_TEST_SUITE_P(Rates, LegEngineRateTest, ::testing::Values(50.0, 100.0
                            return std::to_string(static_cast<int>(info.param)) + "Hz";
                          });
 
+// The predicted path of the queue, asked for in the middle of a turn (unequal wheel speeds, so a
+// mix-up of the two wheels would show), ends where the robot then really comes to rest.
+TEST_F(LegEngineTest, PredictedPathFromMidTurnEndsWhereTheRobotStops) {
+  LegParameters p;
+  KinematicSimulator simulator(p.tread, p.wheel_radius);
+  LegEngine engine(p, &simulator);
+  ASSERT_TRUE(engine.execute("turn with 0.5 in 0.3 until DDO = 90 deg; turn with -0.8 in 0.4 "
+                             "until DDO = -45 deg; gostraight in 0 until speed = 0")
+                  .success);
+  long k = 0;
+  for (; k <= 150; ++k) engine.tick(k * 0.01);  // 1.5 s: in the first turn's steady part
+  ASSERT_GT(std::abs(engine.status().vr - engine.status().vl), 0.1);
+  const std::vector<PathSample> predicted = engine.predictPath(60.0, 0.05);
+  ASSERT_FALSE(predicted.empty());
+  for (; k < 6000 && (engine.busy() || !engine.atRest()); ++k) engine.tick(k * 0.01);
+  ASSERT_FALSE(engine.busy());
+  EXPECT_NEAR(predicted.back().x, engine.status().xx, 1e-9);
+  EXPECT_NEAR(predicted.back().y, engine.status().yy, 1e-9);
+  EXPECT_NEAR(predicted.back().theta, engine.status().dd, 1e-9);
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace yamabico_leg

@@ -12,13 +12,16 @@
 // scenario ends with `terminate` + `cancel` until idle and then runs until the robot is at rest.
 //
 // The scenarios run once; each TEST below checks one invariant over all of them and reports how
-// many scenarios broke it, the first seed and its first violations. Environment:
-//   LEG_PROP_SCENARIOS=n   number of scenarios (default 200)
+// many scenarios broke it, the first seed and its first violations. The Repro* tests are the
+// smallest reproductions found of the invariants the scenarios broke. Environment:
+//   LEG_PROP_SCENARIOS=n   number of scenarios (default 500)
 //   LEG_PROP_SEED=s        run only scenario s, printing every action and reply
 //   LEG_PROP_MINIMIZE=inv  with LEG_PROP_SEED: shrink scenario s while invariant `inv` still
 //                          fails and print the smallest reproduction found
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,12 +44,11 @@ namespace {
 using invariants::Checker;
 using invariants::CheckingDriver;
 using invariants::ConditionSpec;
-using invariants::DeferredSpec;
 using invariants::MotionSpec;
 using invariants::TextExpectation;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr uint32_t kDefaultScenarios = 200;
+constexpr uint32_t kDefaultScenarios = 500;
 
 // ------------------------------------------------------------------------------------------------
 // Scenarios.
@@ -66,6 +68,7 @@ struct Action {
   Kind kind = kExecute;
   long tick = 0;  // performed just before tick `tick` (at time tick / rate)
   std::vector<GenCommand> commands;
+  bool fixed = false;  // a hand-written text: no expectation beyond the invariants
 };
 
 struct Scenario {
@@ -144,9 +147,9 @@ std::string writeValue(Gen& g, double value, Q q, double* si) {
       *si = (n / 180.0) * kPi;
       return fmt(n, 12) + space + (g.chance(0.5) ? "deg" : "DEG");
     }
-    const std::vector<U> units = q == Q::kLength
-                                     ? std::vector<U>{{"m", 1.0}, {"cm", 100.0}, {"mm", 1000.0}}
-                                     : std::vector<U>{{"m/s", 1.0}, {"cm/s", 100.0}, {"mm/s", 1000.0}};
+    const std::vector<U> units =
+        q == Q::kLength ? std::vector<U>{{"m", 1.0}, {"cm", 100.0}, {"mm", 1000.0}}
+                        : std::vector<U>{{"m/s", 1.0}, {"cm/s", 100.0}, {"mm/s", 1000.0}};
     const U& u = g.oneOf(units);
     const double n = std::strtod(fmt(value * u.divisor, 12).c_str(), nullptr);
     *si = n / u.divisor;
@@ -187,20 +190,26 @@ std::string keyword(Gen& g, const std::string& word) {
 }
 
 // A variable condition's target: mostly reachable in the direction the command moves.
-double conditionTarget(Gen& g, const std::string& var, const MotionSpec& m, double dt) {
+double conditionTarget(Gen& g, const std::string& var, const MotionSpec& m,
+                       const LegParameters& p) {
   const double dir = m.speed == 0.0 ? g.sign() : (m.speed > 0 ? 1.0 : -1.0);
   double yaw = g.sign();
   if (m.operation == "turn" && m.speed != 0.0) yaw = (m.speed / m.radius) > 0 ? 1.0 : -1.0;
   if (m.operation == "spin" && m.speed != 0.0) yaw = dir;
-  if (g.chance(0.04)) return 0.0;
-  if (g.chance(0.05)) return g.sign() * 1e3;  // unreachable
-  const bool reachable = g.chance(0.75);
-  if (var == "SSO") return reachable ? dir * g.uni(0.02, 1.5) : g.uni(-1.5, 1.5);
-  if (var == "DDO") return reachable ? yaw * g.uni(0.05, 3.0) : g.uni(-3.0, 3.0);
-  if (var == "SS") return g.uni(-3.0, 3.0);
-  if (var == "DD") return g.uni(-7.0, 7.0);
-  if (var == "VR" || var == "VL") return g.uni(-1.2, 1.2) * (1.0 + dt);
-  return g.uni(-1.5, 1.5);  // XX YY XXO YYO
+  if (g.chance(0.03)) return 0.0;
+  if (g.chance(0.03)) return g.sign() * 1e3;  // unreachable
+  const bool reachable = g.chance(0.85);
+  if (var == "SSO") return reachable ? dir * g.uni(0.01, 1.2) : g.uni(-1.5, 1.5);
+  if (var == "DDO") return reachable ? yaw * g.uni(0.02, 3.0) : g.uni(-3.0, 3.0);
+  if (var == "SS") return g.uni(-2.0, 2.0);
+  if (var == "DD") return g.uni(-5.0, 5.0);
+  if (var == "VR" || var == "VL") {
+    double rts, lts, top;
+    invariants::targets(m, p, &rts, &lts, &top);
+    const double target = var == "VR" ? rts : lts;
+    return reachable ? target * g.uni(0.05, 1.0) : g.uni(-1.2, 1.2) * p.max_wheel_speed;
+  }
+  return g.uni(-1.2, 1.2);  // XX YY XXO YYO
 }
 
 GenCommand motionCommand(Gen& g, const LegParameters& p) {
@@ -230,7 +239,7 @@ GenCommand motionCommand(Gen& g, const LegParameters& p) {
   text += " " + keyword(g, "in") + " " + writeValue(g, m.speed, Q::kSpeed, &si);
   m.speed = si;
   const double u = g.uni(0.0, 1.0);
-  const int untils = u < 0.12 ? 0 : u < 0.62 ? 1 : u < 0.87 ? 2 : 3;
+  const int untils = u < 0.05 ? 0 : u < 0.6 ? 1 : u < 0.87 ? 2 : 3;
   for (int i = 0; i < untils; ++i) {
     ConditionSpec cond;
     const double k = g.uni(0.0, 1.0);
@@ -239,11 +248,11 @@ GenCommand motionCommand(Gen& g, const LegParameters& p) {
       cond.kind = ConditionSpec::kVariable;
       std::vector<std::string> vars;
       if (m.operation == "gostraight") {
-        vars = {"SSO", "SSO", "SSO", "SSO", "SS", "XXO", "YYO", "XX", "YY", "DDO", "DD", "VR",
-                "VL"};
+        vars = {"SSO", "SSO", "SSO", "SSO", "SS", "XXO", "YYO",
+                "XX",  "YY",  "DDO", "DD",  "VR", "VL"};
       } else if (m.operation == "turn") {
-        vars = {"DDO", "DDO", "DDO", "SSO", "SSO", "DD", "SS", "XXO", "YYO", "XX", "YY", "VR",
-                "VL"};
+        vars = {"DDO", "DDO", "DDO", "SSO", "SSO", "DD", "SS",
+                "XXO", "YYO", "XX",  "YY",  "VR",  "VL"};
       } else {
         vars = {"DDO", "DDO", "DDO", "DDO", "DD", "DD", "VR", "VL", "SSO", "XXO"};
       }
@@ -251,7 +260,7 @@ GenCommand motionCommand(Gen& g, const LegParameters& p) {
       const Q q = cond.variable[0] == 'D'   ? Q::kAngle
                   : cond.variable[0] == 'V' ? Q::kSpeed
                                             : Q::kLength;
-      const double target = conditionTarget(g, cond.variable, m, dt);
+      const double target = conditionTarget(g, cond.variable, m, p);
       ctext = spellVariable(g, cond.variable) + (g.chance(0.7) ? " = " : "=") +
               writeValue(g, target, q, &si);
       cond.value = si;
@@ -296,7 +305,7 @@ GenCommand motionCommand(Gen& g, const LegParameters& p) {
 GenCommand controlCommand(Gen& g, bool queue_heavy) {
   GenCommand c;
   const double r = g.uni(0.0, 1.0);
-  const double q = queue_heavy ? 0.5 : 0.0;  // share of terminate/cancel
+  const double q = queue_heavy ? 0.3 : 0.0;  // share of terminate/cancel
   double si = 0.0;
   if (r < q) {
     c.deferred = g.chance(0.5) ? "terminate" : "cancel";
@@ -327,8 +336,11 @@ GenCommand controlCommand(Gen& g, bool queue_heavy) {
     c.deferred = "reset";
     const std::vector<std::string> names = {"SSI", "DDI", "SS", "DD", "ssi"};
     c.text = keyword(g, "reset") + " (" + g.oneOf(names) + ")";
+  } else if (s < 0.86) {
+    c.deferred = "terminate";
+    c.text = keyword(g, c.deferred);
   } else {
-    c.deferred = g.chance(0.5) ? "terminate" : "cancel";
+    c.deferred = "cancel";
     c.text = keyword(g, c.deferred);
   }
   return c;
@@ -392,8 +404,8 @@ std::vector<GenCommand> text(Gen& g, const LegParameters& p, bool control_only) 
     const int at = g.pick(static_cast<int>(commands.size()) + 1);
     commands.insert(commands.begin() + at, invalidCommand(g));
   }
-  static const std::vector<std::string> separators = {"\n", "\n", "; ", ";", "\n\n",
-                                                      "  # a comment\n", " ;\n"};
+  static const std::vector<std::string> separators = {
+      "\n", "\n", "; ", ";", "\n\n", "  # a comment\n", " ;\n"};
   for (GenCommand& c : commands) c.separator = g.oneOf(separators);
   return commands;
 }
@@ -410,26 +422,31 @@ Scenario generate(uint32_t seed) {
   p.tread = g.chance(0.7) ? 0.36 : g.uni(0.2, 0.6);
   p.wheel_radius = g.chance(0.8) ? 0.05 : g.uni(0.03, 0.1);
   p.fifo_capacity = g.chance(0.85) ? 1024 : static_cast<std::size_t>(1 + g.pick(5));
-  const double seconds = g.uni(2.0, 10.0);
+  const double seconds = g.uni(3.0, 16.0);
   sc.ticks = static_cast<long>(std::ceil(seconds * p.control_rate));
   Action first;
   first.tick = 0;
   first.commands = text(g, p, false);
+  if (g.chance(0.5)) {  // interval signals from the start in half of the scenarios
+    GenCommand set;
+    while (set.deferred != "set") set = controlCommand(g, false);
+    first.commands.insert(first.commands.begin(), set);
+  }
   sc.actions.push_back(first);
-  const int more = g.pick(8);
+  const int more = g.pick(11);
   for (int i = 0; i < more; ++i) {
     Action a;
     a.tick = g.pick(static_cast<int>(sc.ticks));
     a.commands = text(g, p, g.chance(0.35));
     sc.actions.push_back(a);
   }
-  if (g.chance(0.25)) {
-    const int faults = 1 + g.pick(2);
+  if (g.chance(0.4)) {
+    const int faults = 1 + g.pick(3);
     for (int i = 0; i < faults; ++i) {
       Action a;
       a.tick = g.pick(static_cast<int>(sc.ticks));
-      const int k = g.pick(3);
-      a.kind = k == 0 ? Action::kAbort : k == 1 ? Action::kReadFault : Action::kWriteFault;
+      const double k = g.uni(0.0, 1.0);
+      a.kind = k < 0.5 ? Action::kAbort : k < 0.75 ? Action::kReadFault : Action::kWriteFault;
       sc.actions.push_back(a);
     }
   }
@@ -467,10 +484,18 @@ std::string describe(const Scenario& sc) {
   for (const Action& a : sc.actions) {
     os << "  before tick " << a.tick << " (t = " << fmt(a.tick / p.control_rate, 9) << "): ";
     switch (a.kind) {
-      case Action::kExecute: os << "execute " << quoted(textOf(a)); break;
-      case Action::kAbort: os << "abort(\"emergency stop\")"; break;
-      case Action::kReadFault: os << "injectReadFault (the tick's read fails)"; break;
-      case Action::kWriteFault: os << "write fault (the tick's write fails)"; break;
+      case Action::kExecute:
+        os << "execute " << quoted(textOf(a));
+        break;
+      case Action::kAbort:
+        os << "abort(\"emergency stop\")";
+        break;
+      case Action::kReadFault:
+        os << "injectReadFault (the tick's read fails)";
+        break;
+      case Action::kWriteFault:
+        os << "write fault (the tick's write fails)";
+        break;
     }
     os << "\n";
   }
@@ -486,6 +511,7 @@ struct Outcome {
   std::map<std::string, std::vector<std::string>> violations;
   std::map<std::string, std::size_t> counts;
   Checker::Stats stats;
+  std::vector<Reply> replies;  // all of them, in order
 };
 
 Outcome run(const Scenario& sc, bool verbose) {
@@ -493,6 +519,7 @@ Outcome run(const Scenario& sc, bool verbose) {
   KinematicSimulator sim(p.tread, p.wheel_radius);
   Checker checker(p);
   checker.check_odometry = true;
+  checker.context = "seed " + std::to_string(sc.seed);
   if (verbose) {
     checker.on_violation = [](const std::string& inv, const std::string& msg) {
       std::cout << "  !! " << inv << ": " << msg << "\n";
@@ -500,7 +527,9 @@ Outcome run(const Scenario& sc, bool verbose) {
   }
   CheckingDriver driver(&sim, &checker);
   LegEngine engine(p, &driver);
+  std::vector<Reply> all;
   auto show = [&](const std::vector<Reply>& replies) {
+    all.insert(all.end(), replies.begin(), replies.end());
     if (!verbose) return;
     for (const Reply& r : replies) std::cout << "    " << invariants::replyText(r) << "\n";
   };
@@ -515,7 +544,7 @@ Outcome run(const Scenario& sc, bool verbose) {
   };
   auto tick = [&](long k) {
     const double t = static_cast<double>(k) / p.control_rate;
-    checker.context = "seed " + std::to_string(sc.seed) + " tick " + std::to_string(k);
+    checker.at("tick", k);
     checker.beginTick(t);
     engine.tick(t);
     const std::vector<Reply> replies = engine.takeReplies();
@@ -528,11 +557,11 @@ Outcome run(const Scenario& sc, bool verbose) {
   for (; k < sc.ticks; ++k) {
     for (; next < sc.actions.size() && sc.actions[next].tick <= k; ++next) {
       const Action& a = sc.actions[next];
-      checker.context = "seed " + std::to_string(sc.seed) + " before tick " + std::to_string(k);
+      checker.at("before tick", k);
       switch (a.kind) {
         case Action::kExecute: {
           const TextExpectation e = expectationOf(a);
-          execute(textOf(a), &e);
+          execute(textOf(a), a.fixed ? nullptr : &e);
           break;
         }
         case Action::kAbort: {
@@ -558,15 +587,15 @@ Outcome run(const Scenario& sc, bool verbose) {
   TextExpectation stop;
   stop.deferred = {{"terminate", 0}, {"cancel", 0}};
   for (int round = 0; round < 20 && engine.busy(); ++round) {
-    checker.context = "seed " + std::to_string(sc.seed) + " end, before tick " + std::to_string(k);
+    checker.at("end phase, before tick", k);
     execute("terminate\ncancel", &stop);
     tick(k++);
   }
   const long limit = k + static_cast<long>(std::ceil(60.0 * p.control_rate));
   while (k < limit && !(engine.atRest() && !engine.busy())) tick(k++);
-  checker.context = "seed " + std::to_string(sc.seed) + " end";
+  checker.at("end, after tick", k - 1);
   checker.finish(engine, sim, !engine.busy() && engine.atRest());
-  return Outcome{checker.violations(), checker.counts(), checker.stats()};
+  return Outcome{checker.violations(), checker.counts(), checker.stats(), std::move(all)};
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -645,12 +674,24 @@ Scenario minimize(Scenario sc, const std::string& invariant) {
       Scenario t = sc;
       LegParameters& q = t.params;
       switch (which) {
-        case 0: q.transient = d.transient; break;
-        case 1: q.acceleration = d.acceleration; break;
-        case 2: q.max_wheel_speed = d.max_wheel_speed; break;
-        case 3: q.tread = d.tread; break;
-        case 4: q.wheel_radius = d.wheel_radius; break;
-        case 5: q.fifo_capacity = d.fifo_capacity; break;
+        case 0:
+          q.transient = d.transient;
+          break;
+        case 1:
+          q.acceleration = d.acceleration;
+          break;
+        case 2:
+          q.max_wheel_speed = d.max_wheel_speed;
+          break;
+        case 3:
+          q.tread = d.tread;
+          break;
+        case 4:
+          q.wheel_radius = d.wheel_radius;
+          break;
+        case 5:
+          q.fifo_capacity = d.fifo_capacity;
+          break;
         case 6: {
           // 100 Hz with the actions at the same times.
           const double f = d.control_rate / q.control_rate;
@@ -660,12 +701,11 @@ Scenario minimize(Scenario sc, const std::string& invariant) {
           break;
         }
       }
-      const bool same = q.transient == sc.params.transient &&
-                        q.acceleration == sc.params.acceleration &&
-                        q.max_wheel_speed == sc.params.max_wheel_speed &&
-                        q.tread == sc.params.tread && q.wheel_radius == sc.params.wheel_radius &&
-                        q.fifo_capacity == sc.params.fifo_capacity &&
-                        q.control_rate == sc.params.control_rate;
+      const bool same =
+          q.transient == sc.params.transient && q.acceleration == sc.params.acceleration &&
+          q.max_wheel_speed == sc.params.max_wheel_speed && q.tread == sc.params.tread &&
+          q.wheel_radius == sc.params.wheel_radius && q.fifo_capacity == sc.params.fifo_capacity &&
+          q.control_rate == sc.params.control_rate;
       if (!same && fails(t, invariant)) {
         sc = t;
         changed = true;
@@ -712,6 +752,7 @@ const Results& results() {
       t.terminated += o.stats.terminated;
       t.by_condition += o.stats.by_condition;
       t.exact_checked += o.stats.exact_checked;
+      t.overshoot_checked += o.stats.overshoot_checked;
       t.cancelled += o.stats.cancelled;
       t.aborted += o.stats.aborted;
       t.signals += o.stats.signals;
@@ -727,15 +768,14 @@ const Results& results() {
         s.violations += count;
       }
     }
-    r.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf(
         "[properties] %u scenarios, %zu ticks, %zu commands accepted, %zu started, %zu "
-        "terminated (%zu by a condition, %zu checked to 1e-9), %zu cancelled, %zu aborted, %zu "
-        "signals, %zu texts rejected, %.1f s\n",
+        "terminated (%zu by a condition: %zu checked to 1e-9, %zu 'and stop' rests past the target "
+        "checked), %zu cancelled, %zu aborted, %zu signals, %zu texts rejected, %.1f s\n",
         r.scenarios, r.totals.ticks, r.totals.accepted, r.totals.started, r.totals.terminated,
-        r.totals.by_condition, r.totals.exact_checked, r.totals.cancelled, r.totals.aborted,
-        r.totals.signals, r.totals.rejected, r.seconds);
+        r.totals.by_condition, r.totals.exact_checked, r.totals.overshoot_checked,
+        r.totals.cancelled, r.totals.aborted, r.totals.signals, r.totals.rejected, r.seconds);
     return r;
   }();
   return all;
@@ -814,26 +854,197 @@ TEST_F(LegEnginePropertiesTest, QueueAndIntervalCommandsTakeEffectAtTheNextTick)
 
 TEST_F(LegEnginePropertiesTest, GetAndUpdateRepliesAgreeWithTheStatus) { expectHolds("values"); }
 
+TEST_F(LegEnginePropertiesTest, UpdateWritesExactlyTheValueGiven) { expectHolds("update-exact"); }
+
 TEST_F(LegEnginePropertiesTest, AcceptedCommandIsTheCommandWritten) { expectHolds("parse"); }
 
 TEST_F(LegEnginePropertiesTest, IdealOdometryFollowsTheTruePose) { expectHolds("odometry"); }
+
+TEST_F(LegEnginePropertiesTest, OffsetsAreAgainstTheReferencesOfTheLastCommandStarted) {
+  expectHolds("offsets");
+}
+
+TEST_F(LegEnginePropertiesTest, ReplyStatusNamesTheCommandExecutingAtItsInstant) {
+  expectHolds("reply-status");
+}
 
 // The scenarios reach what the invariants are about (a generator that ran nothing would pass).
 TEST_F(LegEnginePropertiesTest, ScenariosExerciseEveryKindOfReply) {
   const Results& r = results();
   const Checker::Stats& t = r.totals;
   EXPECT_EQ(r.scenarios, scenarioCount());
+  const std::vector<std::string>& known = invariants::invariantNames();
+  for (const auto& [name, summary] : r.by_invariant) {
+    EXPECT_NE(std::find(known.begin(), known.end(), name), known.end()) << "unknown " << name;
+  }
   if (r.scenarios < kDefaultScenarios) return;
-  EXPECT_GT(t.accepted, 1000u);
-  EXPECT_GT(t.by_condition, 300u);
-  EXPECT_GT(t.exact_checked, 200u);
-  EXPECT_GT(t.terminated, t.by_condition + 100u);  // by terminate
-  EXPECT_GT(t.cancelled, 100u);
-  EXPECT_GT(t.aborted, 10u);
-  EXPECT_GT(t.signals, 100u);
-  EXPECT_GT(t.rejected, 10u);
-  for (const std::string& name : invariants::invariantNames()) {
-    (void)name;  // every name has its TEST above
+  EXPECT_GT(t.accepted, 2500u);
+  EXPECT_GT(t.by_condition, 600u);
+  EXPECT_GT(t.exact_checked, 400u);
+  EXPECT_GT(t.terminated, t.by_condition + 300u);  // by terminate
+  EXPECT_GT(t.cancelled, 1000u);
+  EXPECT_GT(t.aborted, 100u);
+  EXPECT_GT(t.signals, 2000u);
+  EXPECT_GT(t.rejected, 250u);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Regression tests: the smallest reproductions of what the random scenarios and the fuzzer found
+// (fixed in the engine since), at the default parameters (100 Hz, synchronized, acceleration 0.5
+// m/s^2, max_wheel_speed 1 m/s, tread 0.36 m), ticks at k / 100 s.
+
+Scenario fixedScenario(const std::vector<std::pair<long, std::string>>& texts, long ticks) {
+  Scenario sc;
+  sc.ticks = ticks;
+  for (const auto& [tick, text] : texts) {
+    Action a;
+    a.tick = tick;
+    a.fixed = true;
+    if (text == "ABORT") {
+      a.kind = Action::kAbort;
+    } else {
+      GenCommand c;
+      c.text = text;
+      a.commands.push_back(c);
+    }
+    sc.actions.push_back(a);
+  }
+  return sc;
+}
+
+std::string brokenInvariants(const Outcome& o) {
+  std::ostringstream os;
+  for (const auto& [name, messages] : o.violations) {
+    os << name << " (" << o.counts.at(name) << "): " << messages.front() << "\n";
+  }
+  return os.str();
+}
+
+const Reply* finalReply(const Outcome& o, uint32_t id) {
+  for (const Reply& r : o.replies) {
+    if (r.command_id == id &&
+        (r.kind == Reply::Kind::kTerminated || r.kind == Reply::Kind::kCancelled ||
+         r.kind == Reply::Kind::kAborted)) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+// The paper's lane change (2.3 (5)) with dtheta / 2 = 21 deg. The gostraight's STR instant was
+// located where |VR - VL| = 1e-9, but after advancing there it was 1e-9 plus rounding, so the
+// planner took 100000 steps of ~1e-17 s per tick (the profile stopped short of the period), the
+// transient froze at VR - VL = 1e-9 + 3e-17 and `until STR` never ended (SPEC 4.4). Its transient
+// from (0.57, 0.03) to (0.3, 0.3) m/s ends in 0.54 s, so STR holds well before 1.4 s.
+TEST_F(LegEnginePropertiesTest, ReproGostraightUntilStrAfterTurnEnds) {
+  const Outcome o =
+      run(fixedScenario(
+              {{0, "turn with 0.2 in 0.3 until DDO = 21 deg\ngostraight in 0.3 until STR"}}, 150),
+          false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+  const Reply* end = finalReply(o, 2);
+  ASSERT_NE(end, nullptr);
+  EXPECT_EQ(end->detail, "STR") << invariants::replyText(*end);
+  EXPECT_LT(end->time, 1.4) << invariants::replyText(*end);
+}
+
+// Inside its braking distance (0.5^2 / (2 * 0.5) = 0.25 m at 0.5 m/s) a 0.1 m `and stop` used to
+// brake at 1.25 m/s^2, above `acceleration`. It brakes at 0.5 m/s^2 now and rests at SSO = 0.25,
+// 0.15 m past the target, and says so (doc/semantics.md).
+TEST_F(LegEnginePropertiesTest, ReproAndStopInsideBrakingDistanceKeepsTheAccelerationLimit) {
+  const Outcome o = run(
+      fixedScenario(
+          {{0, "gostraight in 0.5 until CNS\ngostraight in 0.5 until SSO = 0.1 and stop"}}, 300),
+      false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+  const Reply* end = finalReply(o, 2);
+  ASSERT_NE(end, nullptr);
+  EXPECT_NEAR(end->status.sso, 0.25, 1e-9) << invariants::replyText(*end);
+  EXPECT_EQ(end->status.vr, 0.0);
+  EXPECT_NE(end->detail.find("past the target"), std::string::npos) << end->detail;
+}
+
+// abort() between the ticks at 1.00 s and 1.01 s, while the period planned at 1.00 s holds the
+// end of command 1 and the start of command 2 at 1.005 s: abort used to release those future
+// replies (TERMINATED 1 and STARTED 2 at 1.005), then ABORTED 2 at 1.00, before its STARTED. Now
+// 1 is ABORTED and 2 CANCELLED, but the references command 2 latched at 1.005 stay: SSO after the
+// abort is SS(1.00) - SS(1.005) = -0.0025 instead of 0.25 (SS since command 1 started; SPEC 2).
+TEST_F(LegEnginePropertiesTest, ReproAbortBetweenTicksReleasesNoFutureReplies) {
+  const Outcome o =
+      run(fixedScenario({{0, "gostraight in 0.5025 until CNS; gostraight in 0.1"}, {101, "ABORT"}},
+                        200),
+          false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+}
+
+// update (SS, 0.1) at SS = 0.657 used to leave SS = 0.099999999999999978 (SS + (0.1 - SS) in
+// floating point): `get (SS)` right after it did not return the value written.
+TEST_F(LegEnginePropertiesTest, ReproUpdateThenGetReturnsTheValueWritten) {
+  const Outcome o =
+      run(fixedScenario(
+              {{0, "gostraight in 0.3 until SSO = 0.7"}, {250, "update (SS, 0.1); get (SS)"}}, 300),
+          false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+  for (const Reply& r : o.replies) {
+    if (r.kind == Reply::Kind::kValue && r.detail == "get") {
+      EXPECT_EQ(r.value, 0.1);
+    }
+  }
+}
+
+// SPEC 2 / 4.7: `update (DD, 0)` between the ticks at 1.00 s and 1.01 s, while the period
+// planned at 1.00 s holds a DDI signal at 1.004 s (DD = 1.4 rad, spinning at 25/9 rad/s): the
+// update shifts the pending SIGNAL's status (DD 0.0111) but not its value, so the brain is told
+// DDI = 1.4 at an instant where DD is 0.0111 in the coordinates it has just set. Same for SS / SSI.
+TEST_F(LegEnginePropertiesTest, ReproUpdateShiftsThePendingSignalValueToo) {
+  const Outcome o =
+      run(fixedScenario({{0, "set (DDI, 0.1)\nspin in 0.5"}, {101, "update (DD, 0)"}}, 110), false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+  for (const Reply& r : o.replies) {
+    if (r.kind == Reply::Kind::kSignal) {
+      EXPECT_NEAR(r.value, r.status.dd, 1e-9) << invariants::replyText(r);
+    }
+  }
+}
+
+// SPEC 4.7 with abort(): the period planned at 1.00 s holds a DDI signal at 1.004 s (DD = 1.4);
+// abort() before the tick at 1.01 s drops that SIGNAL (it never happened: the wheels stop at 1.00
+// s, DD = 1.389) but the interval's reference stays advanced to 1.4. Spinning back, the next
+// SIGNAL comes at DD = 1.3, the value of the last signal released, instead of 1.2; spinning on,
+// DD passes 1.4 with no SIGNAL (the next one comes at 1.5).
+TEST_F(LegEnginePropertiesTest, ReproAbortDropsThePlannedSignalAndItsReference) {
+  for (const char* after : {"spin in -0.5", "spin in 0.5"}) {
+    const Outcome o =
+        run(fixedScenario({{0, "set (DDI, 0.1)\nspin in 0.5"}, {101, "ABORT"}, {102, after}}, 160),
+            false);
+    EXPECT_TRUE(o.counts.empty()) << after << ":\n" << brokenInvariants(o);
+    std::vector<double> signals;
+    for (const Reply& r : o.replies) {
+      if (r.kind == Reply::Kind::kSignal) signals.push_back(r.value);
+    }
+    for (std::size_t i = 1; i < signals.size(); ++i) {
+      EXPECT_NEAR(std::abs(signals[i] - signals[i - 1]), 0.1, 1e-9)
+          << after << ": signal " << i << " at " << signals[i] << " after " << signals[i - 1];
+    }
+  }
+}
+
+// SPEC 5 (a reply's status is the leg status at its instant): `terminate; cancel` at the tick at
+// 0.50 s ends command 1 and starts command 2 at 0.50 s, then the cancel removes command 3. The
+// cancel's ACCEPTED and the CANCELLED of 3 still carry the status from before the terminate:
+// command_id 1 (which has just been TERMINATED), queued 2. Likewise the CANCELLED replies of an
+// abort name the command that the abort has just ABORTED.
+TEST_F(LegEnginePropertiesTest, ReproRepliesAfterATerminateCarryTheStatusAfterIt) {
+  const Outcome o = run(fixedScenario({{0, "gostraight in 0.3\ngostraight in 0.2\nspin in 0.1"},
+                                       {50, "terminate; cancel"}},
+                                      55),
+                        false);
+  EXPECT_TRUE(o.counts.empty()) << brokenInvariants(o);
+  for (const Reply& r : o.replies) {
+    if (r.time == 0.5 && (r.kind == Reply::Kind::kCancelled ||
+                          (r.kind == Reply::Kind::kAccepted && r.detail == "cancel"))) {
+      EXPECT_EQ(r.status.command_id, 2u) << invariants::replyText(r);
+    }
   }
 }
 

@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
-#include <pluginlib/class_loader.hpp>
 #include <tf2/utils.h>
+#include <pluginlib/class_loader.hpp>
 
 #include "message_conversions.h"
 #include "robot_geometry.h"
@@ -22,7 +22,9 @@ std::string readFile(const std::string& path) {
   return buffer.str();
 }
 
-std::string packageUrdf() { return readFile(std::string(PACKAGE_SOURCE_DIR) + "/urdf/yamabico.urdf"); }
+std::string packageUrdf() {
+  return readFile(std::string(PACKAGE_SOURCE_DIR) + "/urdf/yamabico.urdf");
+}
 
 // A minimal robot: two wheels at +-y (after a rotated intermediate link on the right side).
 std::string robot(const std::string& wheel_collision, const std::string& left_name = "lw") {
@@ -35,7 +37,8 @@ std::string robot(const std::string& wheel_collision, const std::string& left_na
          wheel_collision + R"(</geometry></collision></link>
   <link name="right"><collision><geometry><cylinder radius="0.07" length="0.02"/></geometry>
     </collision></link>
-  <joint name=")" + left_name + R"(" type="continuous"><parent link="base"/><child link="left"/>
+  <joint name=")" +
+         left_name + R"(" type="continuous"><parent link="base"/><child link="left"/>
     <origin xyz="0.1 0.2 0.07"/><axis xyz="0 1 0"/></joint>
   <joint name="rw" type="continuous"><parent link="mount"/><child link="right"/>
     <origin xyz="-0.2 0 0.07"/><axis xyz="0 1 0"/></joint>
@@ -45,8 +48,8 @@ std::string robot(const std::string& wheel_collision, const std::string& left_na
 TEST(RobotGeometry, PackageUrdf) {
   WheelGeometry g;
   std::string error;
-  ASSERT_TRUE(wheelGeometryFromUrdf(packageUrdf(), "left_wheel_joint", "right_wheel_joint", &g,
-                                    &error))
+  ASSERT_TRUE(
+      wheelGeometryFromUrdf(packageUrdf(), "left_wheel_joint", "right_wheel_joint", &g, &error))
       << error;
   EXPECT_NEAR(g.tread, 0.36, 1e-12);
   EXPECT_NEAR(g.wheel_radius, 0.05, 1e-12);
@@ -75,7 +78,8 @@ TEST(RobotGeometry, MissingJointIsNamed) {
 TEST(RobotGeometry, MissingCylinderIsNamed) {
   WheelGeometry g;
   std::string error;
-  EXPECT_FALSE(wheelGeometryFromUrdf(robot(R"(<box size="0.1 0.1 0.1"/>)"), "lw", "rw", &g, &error));
+  EXPECT_FALSE(
+      wheelGeometryFromUrdf(robot(R"(<box size="0.1 0.1 0.1"/>)"), "lw", "rw", &g, &error));
   EXPECT_NE(error.find("wheel link 'left'"), std::string::npos) << error;
   EXPECT_NE(error.find("no collision cylinder"), std::string::npos) << error;
   EXPECT_NE(error.find("box"), std::string::npos) << error;
@@ -178,9 +182,8 @@ TEST(Conversions, OdometryWrapsTheAngleAndGivesTheTwist) {
   status.dd = 4.0 * M_PI + 0.3;  // two turns and a bit: DD is continuous, the quaternion is not
   status.vr = 0.3;
   status.vl = 0.1;
-  const nav_msgs::Odometry odom =
-      toOdometry(status, 0.4, ros::Time(1.0), "odom", "base_link", {{1, 2, 3, 4, 5, 6}},
-                 {{6, 5, 4, 3, 2, 1}});
+  const nav_msgs::Odometry odom = toOdometry(status, 0.4, ros::Time(1.0), "odom", "base_link",
+                                             {{1, 2, 3, 4, 5, 6}}, {{6, 5, 4, 3, 2, 1}});
   EXPECT_EQ(odom.header.frame_id, "odom");
   EXPECT_EQ(odom.child_frame_id, "base_link");
   EXPECT_NEAR(tf2::getYaw(odom.pose.pose.orientation), 0.3, 1e-12);

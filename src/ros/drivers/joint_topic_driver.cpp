@@ -1,7 +1,8 @@
 // Plugin yamabico_leg/JointTopicDriver: drives any base whose wheels take std_msgs/Float64
 // velocity commands (rad/s) and report sensor_msgs/JointState, as ros_control's
 // velocity_controllers/JointVelocityController with joint_state_controller, or a Gazebo plugin, do.
-// Parameters in the node's ~joint_topic_driver/ namespace (topics relative to the node's namespace):
+// Parameters in the node's ~joint_topic_driver/ namespace (topics relative to the node's
+// namespace):
 //   left_command_topic  (default left_wheel_velocity_controller/command)
 //   right_command_topic (default right_wheel_velocity_controller/command)
 //   joint_states_topic  (default joint_states)
@@ -11,10 +12,10 @@
 #include <cmath>
 #include <mutex>
 
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "yamabico_leg/wheel_driver.h"
 
@@ -37,8 +38,8 @@ class JointTopicDriver : public WheelDriver {
     driver_nh.param<std::string>("joint_states_topic", states_topic, "joint_states");
     driver_nh.param("joint_states_timeout", timeout_, 0.25);
     if (!(timeout_ > 0.0)) {
-      *error = "JointTopicDriver: ~joint_states_timeout must be > 0, got " +
-               std::to_string(timeout_);
+      *error =
+          "JointTopicDriver: ~joint_states_timeout must be > 0, got " + std::to_string(timeout_);
       return false;
     }
     if (left_.name == right_.name) {
@@ -49,10 +50,11 @@ class JointTopicDriver : public WheelDriver {
     right_publisher_ = nh.advertise<std_msgs::Float64>(right_topic, 10);
     subscriber_ = nh.subscribe(states_topic, 100, &JointTopicDriver::jointStates, this,
                                ros::TransportHints().tcpNoDelay());
-    ROS_INFO("JointTopicDriver: commands on %s and %s, joint states from %s (joints %s, %s), "
-             "timeout %.3f s",
-             left_publisher_.getTopic().c_str(), right_publisher_.getTopic().c_str(),
-             subscriber_.getTopic().c_str(), left_.name.c_str(), right_.name.c_str(), timeout_);
+    ROS_INFO(
+        "JointTopicDriver: commands on %s and %s, joint states from %s (joints %s, %s), "
+        "timeout %.3f s",
+        left_publisher_.getTopic().c_str(), right_publisher_.getTopic().c_str(),
+        subscriber_.getTopic().c_str(), left_.name.c_str(), right_.name.c_str(), timeout_);
     return true;
   }
 

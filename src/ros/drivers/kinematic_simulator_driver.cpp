@@ -8,9 +8,9 @@
 #include <memory>
 #include <mutex>
 
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/wheel_driver.h"
@@ -29,8 +29,7 @@ class KinematicSimulatorDriver : public WheelDriver {
     driver_nh.param("encoder_ticks_per_rev", options.encoder_ticks_per_rev,
                     options.encoder_ticks_per_rev);
     driver_nh.param("left_radius_error", options.left_radius_error, options.left_radius_error);
-    driver_nh.param("right_radius_error", options.right_radius_error,
-                    options.right_radius_error);
+    driver_nh.param("right_radius_error", options.right_radius_error, options.right_radius_error);
     driver_nh.param("slip_noise", options.slip_noise, options.slip_noise);
     int seed = static_cast<int>(options.seed);
     driver_nh.param("seed", seed, seed);
@@ -43,13 +42,14 @@ class KinematicSimulatorDriver : public WheelDriver {
     }
     simulator_ = std::make_unique<core::KinematicSimulator>(parameters.tread,
                                                             parameters.wheel_radius, options);
-    inject_service_ = driver_nh.advertiseService("inject_fault",
-                                                 &KinematicSimulatorDriver::injectFault, this);
-    ROS_INFO("KinematicSimulator: tread %.4f m, wheel radius %.4f m, motor lag %g s, %d ticks/rev,"
-             " radius errors %g/%g, slip noise %g (seed %u)",
-             parameters.tread, parameters.wheel_radius, options.motor_time_constant,
-             options.encoder_ticks_per_rev, options.left_radius_error, options.right_radius_error,
-             options.slip_noise, options.seed);
+    inject_service_ =
+        driver_nh.advertiseService("inject_fault", &KinematicSimulatorDriver::injectFault, this);
+    ROS_INFO(
+        "KinematicSimulator: tread %.4f m, wheel radius %.4f m, motor lag %g s, %d ticks/rev,"
+        " radius errors %g/%g, slip noise %g (seed %u)",
+        parameters.tread, parameters.wheel_radius, options.motor_time_constant,
+        options.encoder_ticks_per_rev, options.left_radius_error, options.right_radius_error,
+        options.slip_noise, options.seed);
     return true;
   }
 
@@ -86,10 +86,10 @@ class KinematicSimulatorDriver : public WheelDriver {
   }
 
   std::unique_ptr<core::KinematicSimulator> simulator_;
-  ros::ServiceServer inject_service_;
   std::mutex mutex_;
   std::string pending_fault_;
   double fault_after_ = -1.0;
+  ros::ServiceServer inject_service_;  // last: shut down first, before what its callback uses
 };
 
 }  // namespace yamabico_leg

@@ -1,0 +1,237 @@
+// A brain for the rostests: talks to leg_node through its public interface only, records every
+// reply and status, and waits with wall-clock timeouts (the tests may run on simulated time).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "yamabico_leg/Execute.h"
+#include "yamabico_leg/LegStatus.h"
+#include "yamabico_leg/MotionCommand.h"
+#include "yamabico_leg/Reply.h"
+
+namespace yamabico_leg {
+namespace test {
+
+inline const char* kindName(uint8_t kind) {
+  static const char* names[] = {"ACCEPTED", "STARTED", "TERMINATED", "CANCELLED",
+                                "ABORTED",  "VALUE",   "SIGNAL",     "ERROR"};
+  return kind < 8 ? names[kind] : "?";
+}
+
+inline bool isFinal(uint8_t kind) {
+  return kind == Reply::TERMINATED || kind == Reply::CANCELLED || kind == Reply::ABORTED;
+}
+
+class LegClient {
+ public:
+  explicit LegClient(const std::string& ns = "")
+      : nh_(ns.empty() ? ros::NodeHandle() : ros::NodeHandle(ns)) {
+    reply_sub_ = nh_.subscribe("leg/reply", 100000, &LegClient::onReply, this,
+                               ros::TransportHints().tcpNoDelay());
+    status_sub_ = nh_.subscribe("leg/status", 10000, &LegClient::onStatus, this,
+                                ros::TransportHints().tcpNoDelay());
+    execute_ = nh_.serviceClient<Execute>("leg/execute");
+  }
+
+  // The subscribers go first: no callback may run on the members being destroyed.
+  ~LegClient() {
+    reply_sub_.shutdown();
+    status_sub_.shutdown();
+  }
+  LegClient(const LegClient&) = delete;
+  LegClient& operator=(const LegClient&) = delete;
+
+  ros::NodeHandle& nh() { return nh_; }
+
+  // The services exist and we are connected to leg/reply and leg/status.
+  bool waitForLeg(double timeout = 30.0) {
+    if (!execute_.waitForExistence(ros::Duration(timeout))) return false;
+    return waitUntil(
+        [&] {
+          return reply_sub_.getNumPublishers() > 0 && status_sub_.getNumPublishers() > 0 &&
+                 !statuses_.empty();
+        },
+        timeout);
+  }
+
+  Execute::Response execute(const std::string& text) {
+    Execute srv;
+    srv.request.text = text;
+    EXPECT_TRUE(execute_.call(srv)) << "leg/execute call failed";
+    return srv.response;
+  }
+
+  // Waits (wall time) until pred() holds; pred runs under the lock.
+  bool waitUntil(const std::function<bool()>& pred, double timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (!pred()) {
+      if (ros::WallTime::now() > deadline || !ros::ok()) return false;
+      changed_.wait_for(lock, std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+
+  // Waits until pred(replies so far) holds (pred runs under the lock: it must not call us).
+  bool waitForReplies(const std::function<bool(const std::vector<Reply>&)>& pred, double timeout) {
+    return waitUntil([&] { return pred(replies_); }, timeout);
+  }
+  bool waitForReply(uint32_t id, uint8_t kind, double timeout = 30.0) {
+    return waitUntil(
+        [&] { return findLocked(id, [kind](const Reply& r) { return r.kind == kind; }); }, timeout);
+  }
+
+  bool waitForFinal(const std::vector<uint32_t>& ids, double timeout = 60.0) {
+    return waitUntil(
+        [&] {
+          for (uint32_t id : ids) {
+            if (!findLocked(id, [](const Reply& r) { return isFinal(r.kind); })) return false;
+          }
+          return true;
+        },
+        timeout);
+  }
+
+  // A status received after all replies so far, with the robot at rest and idle.
+  bool waitForRest(double timeout = 30.0) {
+    std::size_t seen;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seen = statuses_.size();
+    }
+    return waitUntil(
+        [&] {
+          if (statuses_.size() <= seen) return false;
+          const LegStatus& s = statuses_.back();
+          return s.command_id == 0 && s.queued == 0 && s.vr == 0.0 && s.vl == 0.0;
+        },
+        timeout);
+  }
+
+  std::vector<Reply> replies() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return replies_;
+  }
+  std::vector<Reply> repliesAbout(uint32_t id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Reply> out;
+    for (const auto& r : replies_) {
+      if (r.command_id == id) out.push_back(r);
+    }
+    return out;
+  }
+  // The first reply of `kind` about command `id`; fails the test when there is none.
+  Reply reply(uint32_t id, uint8_t kind) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Reply* r = findLocked(id, [kind](const Reply& x) { return x.kind == kind; });
+    EXPECT_TRUE(r != nullptr) << "no " << kindName(kind) << " reply for command " << id;
+    return r ? *r : Reply();
+  }
+  std::vector<LegStatus> statuses() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return statuses_;
+  }
+  LegStatus lastStatus() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return statuses_.empty() ? LegStatus() : statuses_.back();
+  }
+  void clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    replies_.clear();
+  }
+
+ private:
+  template <typename Pred>
+  const Reply* findLocked(uint32_t id, Pred pred) const {
+    for (const auto& r : replies_) {
+      if (r.command_id == id && pred(r)) return &r;
+    }
+    return nullptr;
+  }
+  void onReply(const Reply::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    replies_.push_back(*msg);
+    changed_.notify_all();
+  }
+  void onStatus(const LegStatus::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    statuses_.push_back(*msg);
+    changed_.notify_all();
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber reply_sub_, status_sub_;
+  ros::ServiceClient execute_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<Reply> replies_;
+  std::vector<LegStatus> statuses_;
+};
+
+inline void sleepWall(double seconds) { ros::WallDuration(seconds).sleep(); }
+
+// Builds structured commands.
+inline TerminatingCondition until(const std::string& variable, double value) {
+  TerminatingCondition c;
+  c.kind = TerminatingCondition::VARIABLE;
+  c.variable = variable;
+  c.value = value;
+  return c;
+}
+inline TerminatingCondition untilSpeed(double value) {
+  TerminatingCondition c;
+  c.kind = TerminatingCondition::SPEED;
+  c.value = value;
+  return c;
+}
+inline MotionCommand motion(uint8_t operation, double speed, std::vector<TerminatingCondition> u,
+                            const std::string& tag, double radius = 0.0, bool stop = false) {
+  MotionCommand m;
+  m.operation = operation;
+  m.speed = speed;
+  m.radius = radius;
+  m.until = std::move(u);
+  m.tag = tag;
+  m.stop = stop;
+  return m;
+}
+
+// Independent reference for the tests: the pose of a differential-drive robot whose wheel
+// surface speeds change linearly in time on each piece, integrated by composite Simpson's rule on
+// a fine grid (not the package's Gauss-Legendre trochoid code).
+struct Pose {
+  double x = 0.0, y = 0.0, theta = 0.0, s = 0.0;
+};
+inline Pose integrate(Pose p, double vl0, double vr0, double al, double ar, double tread,
+                      double duration, int steps = 20000) {
+  auto theta = [&](double t) {
+    return p.theta + ((vr0 - vl0) * t + 0.5 * (ar - al) * t * t) / tread;
+  };
+  auto v = [&](double t) { return 0.5 * (vr0 + vl0) + 0.5 * (ar + al) * t; };
+  const double h = duration / steps;
+  double sx = 0.0, sy = 0.0;
+  for (int i = 0; i <= steps; ++i) {
+    const double t = i * h;
+    const double w = (i == 0 || i == steps) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    sx += w * v(t) * std::cos(theta(t));
+    sy += w * v(t) * std::sin(theta(t));
+  }
+  Pose out;
+  out.x = p.x + sx * h / 3.0;
+  out.y = p.y + sy * h / 3.0;
+  out.theta = theta(duration);
+  out.s = p.s + 0.5 * (vr0 + vl0) * duration + 0.25 * (ar + al) * duration * duration;
+  return out;
+}
+
+}  // namespace test
+}  // namespace yamabico_leg
