@@ -98,6 +98,11 @@ struct LegEngine::State {
   Latch latch;
   IntervalSignal ssi;
   IntervalSignal ddi;
+  // The latch and signal references at the tick instant, before the plan of the period moved
+  // them: an abort between ticks returns to them (the rest of the plan has not happened).
+  Latch tick_latch;
+  IntervalSignal tick_ssi;
+  IntervalSignal tick_ddi;
   LegStatus status;
   std::vector<WheelSegment> written;  // joint-unit profile written for the current period
   std::vector<Deferred> deferred;
@@ -548,6 +553,9 @@ void plan(State& s, double period) {
   settleInstant(s, &budget);
   // The status of the tick instant, before later commands of the period latch anything.
   s.status = statusAt(s, s.pose, s.measured_vr, s.measured_vl);
+  s.tick_latch = s.latch;
+  s.tick_ssi = s.ssi;
+  s.tick_ddi = s.ddi;
   while (s.tau < end && budget-- > 0) {
     const double h = std::min(end - s.tau, s.profiler.timeToBreakpoint());
     // The earliest event of each kind on this piece.
@@ -655,6 +663,8 @@ void applyDeferred(State& s) {
   s.tau = s.time;
   s.cursor = s.pose;
   for (const Deferred& d : deferred) {
+    // Each reply carries the status of its instant, after what the previous commands did.
+    s.status = statusAt(s, s.pose, s.measured_vr, s.measured_vl);
     const ControlCommand& c = d.command;
     switch (c.kind) {
       case ControlCommand::Kind::kSet: {
@@ -883,7 +893,21 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
         case Variable::kSS: s.status.ss = command.value; break;
         default: break;
       }
-      for (Pending& p : s.pending) shift(p.reply.status);
+      for (Pending& p : s.pending) {
+        shift(p.reply.status);
+        if (p.reply.kind == Reply::Kind::kSignal &&
+            ((command.variable == Variable::kSS && p.reply.variable == "SSI") ||
+             (command.variable == Variable::kDD && p.reply.variable == "DDI"))) {
+          p.reply.value += delta;
+        }
+      }
+      switch (command.variable) {
+        case Variable::kXX: s.tick_latch.x0 += delta; break;
+        case Variable::kYY: s.tick_latch.y0 += delta; break;
+        case Variable::kDD: s.tick_latch.d0 += delta; s.tick_ddi.reference += delta; break;
+        case Variable::kSS: s.tick_latch.s0 += delta; s.tick_ssi.reference += delta; break;
+        default: break;
+      }
       s.replies.push_back(
           controlReply(s, variableName(command.variable), command.value, "update"));
       break;
@@ -948,10 +972,16 @@ void LegEngine::abort(const std::string& reason) {
       never_started.emplace_back(p.reply.command_id, p.reply.tag);
     }
   }
+  if (!s.pending.empty()) {
+    s.latch = s.tick_latch;
+    s.ssi.reference = s.tick_ssi.reference;
+    s.ddi.reference = s.tick_ddi.reference;
+  }
   s.pending.clear();
   s.tau = s.time;
   s.cursor = s.pose;
   refreshStatus(s);
+  s.status.command_id = s.executing_id;
   auto reply = [&](Reply::Kind kind, uint32_t id, const std::string& tag,
                    const std::string& detail) {
     Reply r;
@@ -966,6 +996,7 @@ void LegEngine::abort(const std::string& reason) {
   if (s.executing_id != 0) {
     reply(Reply::Kind::kAborted, s.executing_id, s.executing_tag, reason);
   }
+  s.status.command_id = 0;  // the CANCELLED replies come after the abort
   for (const auto& [id, tag] : never_started) {
     reply(Reply::Kind::kCancelled, id, tag, "cancelled by abort: " + reason);
   }
