@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "yamabico_leg/core/ideal_encoders.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/leg_engine.h"
 #include "yamabico_leg/core/wheel_driver.h"
@@ -16,58 +17,8 @@
 namespace yamabico_leg {
 namespace bench {
 
-// Ideal encoders without ground truth: the joint angles are the exact integral of the written
-// profile (the simulator's model with no lag, no x/y quadrature). Isolates the engine's own cost
-// in the tick benchmarks.
-class LoopbackDriver : public core::WheelDriver {
- public:
-  bool read(double time, core::WheelReading* reading, std::string* /*error*/) override {
-    while (time_ < time) {
-      // The piece of the stored command at time_.
-      double left = command_.left_velocity, right = command_.right_velocity;
-      double la = 0.0, ra = 0.0, until = time;
-      for (std::size_t i = 0; i < command_.profile.size(); ++i) {
-        const core::WheelSegment& seg = command_.profile[i];
-        if (time_ < seg.start) {
-          until = std::min(until, seg.start);
-          left = left_velocity_;
-          right = right_velocity_;
-          break;
-        }
-        if (time_ < seg.end()) {
-          left = seg.leftVelocityAt(time_);
-          right = seg.rightVelocityAt(time_);
-          la = seg.left_acceleration;
-          ra = seg.right_acceleration;
-          until = std::min(until, seg.end());
-          break;
-        }
-      }
-      const double d = until - time_;
-      left_angle_ += d * (left + 0.5 * la * d);
-      right_angle_ += d * (right + 0.5 * ra * d);
-      left_velocity_ = left + la * d;
-      right_velocity_ = right + ra * d;
-      time_ = until;
-    }
-    reading->time = time_;
-    reading->left_angle = left_angle_;
-    reading->right_angle = right_angle_;
-    reading->left_velocity = left_velocity_;
-    reading->right_velocity = right_velocity_;
-    return true;
-  }
-  bool write(const core::WheelCommand& command, std::string* /*error*/) override {
-    command_ = command;
-    return true;
-  }
-
- private:
-  double time_ = 0.0;
-  double left_angle_ = 0.0, right_angle_ = 0.0;
-  double left_velocity_ = 0.0, right_velocity_ = 0.0;
-  core::WheelCommand command_;
-};
+// Ideal encoders without ground truth: isolates the engine's own cost in the tick benchmarks.
+using LoopbackDriver = core::IdealEncoders;
 
 // A decorator that forwards to another driver and records every reading and every written
 // command (the encoder stream and the set-points of each period).

@@ -13,6 +13,7 @@
 #include "yamabico_leg/core/command_fifo.h"
 #include "yamabico_leg/core/command_parser.h"
 #include "yamabico_leg/core/event_locator.h"
+#include "yamabico_leg/core/ideal_encoders.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/odometry.h"
 #include "yamabico_leg/core/path_integration.h"
@@ -91,9 +92,9 @@ struct LegEngine::State {
   std::string executing_tag;
 
   bool started = false;
-  double time = 0.0;          // of the last tick
-  PathState pose;             // measured, at `time`
-  double measured_vr = 0.0;   // m/s, at `time`
+  double time = 0.0;         // of the last tick
+  PathState pose;            // measured, at `time`
+  double measured_vr = 0.0;  // m/s, at `time`
   double measured_vl = 0.0;
   Latch latch;
   IntervalSignal ssi;
@@ -120,55 +121,6 @@ struct LegEngine::State {
 namespace {
 
 using State = LegEngine::State;
-
-// predictPath's base: ideal encoders in closed form (the joint angles are the integral of the
-// written profile), without the simulator's ground-truth quadrature, which nothing there reads.
-class IdealEncoders : public WheelDriver {
- public:
-  IdealEncoders(double time, double left_velocity, double right_velocity)
-      : time_(time), left_velocity_(left_velocity), right_velocity_(right_velocity) {}
-  bool read(double time, WheelReading* reading, std::string*) override {
-    while (time_ < time) {
-      double left = command_.left_velocity, right = command_.right_velocity;
-      double la = 0.0, ra = 0.0, until = time;
-      for (const WheelSegment& seg : command_.profile) {
-        if (seg.duration <= 0.0) continue;
-        if (time_ < seg.start) {
-          until = std::min(until, seg.start);
-          left = left_velocity_;
-          right = right_velocity_;
-          break;
-        }
-        if (time_ < seg.end()) {
-          left = seg.leftVelocityAt(time_);
-          right = seg.rightVelocityAt(time_);
-          la = seg.left_acceleration;
-          ra = seg.right_acceleration;
-          until = std::min(until, seg.end());
-          break;
-        }
-      }
-      const double d = until - time_;
-      left_angle_ += d * (left + 0.5 * la * d);
-      right_angle_ += d * (right + 0.5 * ra * d);
-      left_velocity_ = left + la * d;
-      right_velocity_ = right + ra * d;
-      time_ = until;
-    }
-    *reading = WheelReading{time_, left_angle_, right_angle_, left_velocity_, right_velocity_};
-    return true;
-  }
-  bool write(const WheelCommand& command, std::string*) override {
-    command_ = command;
-    return true;
-  }
-
- private:
-  double time_;
-  double left_angle_ = 0.0, right_angle_ = 0.0;
-  double left_velocity_, right_velocity_;
-  WheelCommand command_;
-};
 
 }  // namespace
 
@@ -241,13 +193,26 @@ bool conditionQuadratic(const State& s, const TerminatingCondition& c, Quadratic
   const Quadratic ss{0.25 * (ar + al), 0.5 * (vr0 + vl0), s.cursor.s};
   const Quadratic dd{0.5 * (ar - al) / tread, (vr0 - vl0) / tread, s.cursor.theta};
   switch (c.variable) {
-    case Variable::kSS: *q = ss; return true;
-    case Variable::kSSO: *q = {ss.a, ss.b, ss.c - s.latch.s0}; return true;
-    case Variable::kDD: *q = dd; return true;
-    case Variable::kDDO: *q = {dd.a, dd.b, dd.c - s.latch.d0}; return true;
-    case Variable::kVR: *q = {0.0, ar, vr0}; return true;
-    case Variable::kVL: *q = {0.0, al, vl0}; return true;
-    default: return false;
+    case Variable::kSS:
+      *q = ss;
+      return true;
+    case Variable::kSSO:
+      *q = {ss.a, ss.b, ss.c - s.latch.s0};
+      return true;
+    case Variable::kDD:
+      *q = dd;
+      return true;
+    case Variable::kDDO:
+      *q = {dd.a, dd.b, dd.c - s.latch.d0};
+      return true;
+    case Variable::kVR:
+      *q = {0.0, ar, vr0};
+      return true;
+    case Variable::kVL:
+      *q = {0.0, al, vl0};
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -366,20 +331,26 @@ void targetSpeeds(const State& s, const MotionCommand& c, double* rts, double* l
   const double dt = s.parameters.halfTread();
   const double v = c.speed;
   switch (c.operation) {
-    case Operation::kGoStraight: *rts = v; *lts = v; break;
+    case Operation::kGoStraight:
+      *rts = v;
+      *lts = v;
+      break;
     case Operation::kTurn:
       *rts = (c.radius + dt) / c.radius * v;
       *lts = (c.radius - dt) / c.radius * v;
       break;
-    case Operation::kSpin: *rts = v; *lts = -v; break;
+    case Operation::kSpin:
+      *rts = v;
+      *lts = -v;
+      break;
   }
   const double top = std::max(std::abs(*rts), std::abs(*lts));
   const double limit = s.parameters.max_wheel_speed;
   if (top > limit) {
     const double factor = limit / top;
     *note = "speed limited: wheel targets " + shortNumber(*rts) + ", " + shortNumber(*lts) +
-            " m/s scaled by " + shortNumber(factor) + " to max_wheel_speed " +
-            shortNumber(limit) + " m/s";
+            " m/s scaled by " + shortNumber(factor) + " to max_wheel_speed " + shortNumber(limit) +
+            " m/s";
     *rts *= factor;
     *lts *= factor;
   }
@@ -408,7 +379,9 @@ void startCommand(State& s, QueuedCommand q) {
       s.latch.d0 = s.cursor.theta;
       s.latch.s0 = s.cursor.s;
       break;
-    case Operation::kSpin: s.latch.d0 = s.cursor.theta; break;
+    case Operation::kSpin:
+      s.latch.d0 = s.cursor.theta;
+      break;
   }
   double rts = 0.0, lts = 0.0;
   std::string note;
@@ -431,9 +404,15 @@ void startCommand(State& s, QueuedCommand q) {
   emit(s, std::move(r));
   Pending& p = s.pending.back();
   p.has_sample = true;
-  p.sample = PathSample{s.tau,  s.cursor.x,   s.cursor.y,   s.cursor.theta,
-                        s.profiler.right(), s.profiler.left(), s.current.id,
-                        !s.profiler.constantSpeed(), true};
+  p.sample = PathSample{s.tau,
+                        s.cursor.x,
+                        s.cursor.y,
+                        s.cursor.theta,
+                        s.profiler.right(),
+                        s.profiler.left(),
+                        s.current.id,
+                        !s.profiler.constantSpeed(),
+                        true};
 }
 
 // Ends the executing command with `detail` and starts the next one (or idles).
@@ -527,9 +506,9 @@ std::optional<double> locateSignal(const State& s, const IntervalSignal& sig, bo
   const double tread = s.parameters.tread;
   const double vr0 = piece.right.c0, ar = piece.right.c1;
   const double vl0 = piece.left.c0, al = piece.left.c1;
-  const Quadratic q = angular ? Quadratic{0.5 * (ar - al) / tread, (vr0 - vl0) / tread,
-                                          s.cursor.theta}
-                              : Quadratic{0.25 * (ar + al), 0.5 * (vr0 + vl0), s.cursor.s};
+  const Quadratic q = angular
+                          ? Quadratic{0.5 * (ar - al) / tread, (vr0 - vl0) / tread, s.cursor.theta}
+                          : Quadratic{0.25 * (ar + al), 0.5 * (vr0 + vl0), s.cursor.s};
   std::optional<double> best;
   for (int side : {+1, -1}) {
     const double k = sig.reference + side * sig.interval;
@@ -744,9 +723,8 @@ bool LegEngine::busy() const {
 
 bool LegEngine::atRest() const {
   const State& s = *state_;
-  return s.profiler.right() == 0.0 && s.profiler.left() == 0.0 &&
-         s.profiler.constantSpeed() && std::abs(s.measured_vr) <= 1e-9 &&
-         std::abs(s.measured_vl) <= 1e-9;
+  return s.profiler.right() == 0.0 && s.profiler.left() == 0.0 && s.profiler.constantSpeed() &&
+         std::abs(s.measured_vr) <= 1e-9 && std::abs(s.measured_vl) <= 1e-9;
 }
 
 std::vector<Reply> LegEngine::takeReplies() {
@@ -862,17 +840,32 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
       const double delta = command.value - s.status.value(command.variable);
       auto shift = [&](LegStatus& st) {
         switch (command.variable) {
-          case Variable::kXX: st.xx += delta; break;
-          case Variable::kYY: st.yy += delta; break;
-          case Variable::kDD: st.dd += delta; break;
-          case Variable::kSS: st.ss += delta; break;
-          default: break;
+          case Variable::kXX:
+            st.xx += delta;
+            break;
+          case Variable::kYY:
+            st.yy += delta;
+            break;
+          case Variable::kDD:
+            st.dd += delta;
+            break;
+          case Variable::kSS:
+            st.ss += delta;
+            break;
+          default:
+            break;
         }
       };
       // The value itself is written (not old + delta, which rounds).
       switch (command.variable) {
-        case Variable::kXX: s.pose.x = command.value; s.latch.x0 += delta; break;
-        case Variable::kYY: s.pose.y = command.value; s.latch.y0 += delta; break;
+        case Variable::kXX:
+          s.pose.x = command.value;
+          s.latch.x0 += delta;
+          break;
+        case Variable::kYY:
+          s.pose.y = command.value;
+          s.latch.y0 += delta;
+          break;
         case Variable::kDD:
           s.pose.theta = command.value;
           s.latch.d0 += delta;
@@ -883,15 +876,25 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
           s.latch.s0 += delta;
           s.ssi.reference += delta;
           break;
-        default: break;
+        default:
+          break;
       }
       shift(s.status);
       switch (command.variable) {
-        case Variable::kXX: s.status.xx = command.value; break;
-        case Variable::kYY: s.status.yy = command.value; break;
-        case Variable::kDD: s.status.dd = command.value; break;
-        case Variable::kSS: s.status.ss = command.value; break;
-        default: break;
+        case Variable::kXX:
+          s.status.xx = command.value;
+          break;
+        case Variable::kYY:
+          s.status.yy = command.value;
+          break;
+        case Variable::kDD:
+          s.status.dd = command.value;
+          break;
+        case Variable::kSS:
+          s.status.ss = command.value;
+          break;
+        default:
+          break;
       }
       for (Pending& p : s.pending) {
         shift(p.reply.status);
@@ -902,14 +905,24 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
         }
       }
       switch (command.variable) {
-        case Variable::kXX: s.tick_latch.x0 += delta; break;
-        case Variable::kYY: s.tick_latch.y0 += delta; break;
-        case Variable::kDD: s.tick_latch.d0 += delta; s.tick_ddi.reference += delta; break;
-        case Variable::kSS: s.tick_latch.s0 += delta; s.tick_ssi.reference += delta; break;
-        default: break;
+        case Variable::kXX:
+          s.tick_latch.x0 += delta;
+          break;
+        case Variable::kYY:
+          s.tick_latch.y0 += delta;
+          break;
+        case Variable::kDD:
+          s.tick_latch.d0 += delta;
+          s.tick_ddi.reference += delta;
+          break;
+        case Variable::kSS:
+          s.tick_latch.s0 += delta;
+          s.tick_ssi.reference += delta;
+          break;
+        default:
+          break;
       }
-      s.replies.push_back(
-          controlReply(s, variableName(command.variable), command.value, "update"));
+      s.replies.push_back(controlReply(s, variableName(command.variable), command.value, "update"));
       break;
     }
     default:
@@ -949,8 +962,15 @@ void LegEngine::tick(double time) {
 
   plan(s, s.parameters.controlPeriod());
   releasePending(s, time + kSameInstant);
-  PathSample sample{time, s.pose.x, s.pose.y, s.pose.theta, s.measured_vr, s.measured_vl,
-                    s.status.command_id, !s.status.cns, false};
+  PathSample sample{time,
+                    s.pose.x,
+                    s.pose.y,
+                    s.pose.theta,
+                    s.measured_vr,
+                    s.measured_vl,
+                    s.status.command_id,
+                    !s.status.cns,
+                    false};
   s.samples.push_back(sample);
 
   WheelCommand& command = s.command_out;

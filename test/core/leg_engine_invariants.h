@@ -90,31 +90,9 @@ inline std::string statusText(const LegStatus& s) {
   return os.str();
 }
 
-inline const char* kindName(Reply::Kind kind) {
-  switch (kind) {
-    case Reply::Kind::kAccepted:
-      return "ACCEPTED";
-    case Reply::Kind::kStarted:
-      return "STARTED";
-    case Reply::Kind::kTerminated:
-      return "TERMINATED";
-    case Reply::Kind::kCancelled:
-      return "CANCELLED";
-    case Reply::Kind::kAborted:
-      return "ABORTED";
-    case Reply::Kind::kValue:
-      return "VALUE";
-    case Reply::Kind::kSignal:
-      return "SIGNAL";
-    case Reply::Kind::kError:
-      return "ERROR";
-  }
-  return "?";
-}
-
 inline std::string replyText(const Reply& r) {
   std::ostringstream os;
-  os << kindName(r.kind) << " id " << r.command_id << " t " << num(r.time) << " detail '"
+  os << replyKindName(r.kind) << " id " << r.command_id << " t " << num(r.time) << " detail '"
      << r.detail << "'";
   if (!r.variable.empty()) os << " " << r.variable << " = " << num(r.value);
   os << " status " << statusText(r.status);
@@ -1103,12 +1081,12 @@ class Checker {
           break;
         }
         if (!c.started) {
-          fail("final-reply", std::string(kindName(r.kind)) + " without STARTED: " + what());
+          fail("final-reply", std::string(replyKindName(r.kind)) + " without STARTED: " + what());
         } else if (r.time < c.start_time - kTimeTolerance) {
           fail("final-reply", "final reply before its STARTED: " + what());
         }
         if (executing_ != id) {
-          fail("final-reply", std::string(kindName(r.kind)) + " for " + std::to_string(id) +
+          fail("final-reply", std::string(replyKindName(r.kind)) + " for " + std::to_string(id) +
                                   " while " + std::to_string(executing_) + " executes");
         } else {
           executing_ = 0;
@@ -1196,7 +1174,7 @@ class Checker {
       fail("final-reply", "reply after the final reply: " + what());
     }
     if (statusFinite(r.status) && current_status) {
-      checkOffsets(r.status, kindName(r.kind) + std::string(" reply"));
+      checkOffsets(r.status, replyKindName(r.kind) + std::string(" reply"));
     }
   }
 
