@@ -148,7 +148,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_ros_units PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver)
+          joint_topic_driver fast_clock)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/${name}.test)
       add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
       target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
@@ -183,3 +183,10 @@ endforeach()
 if(benchmark_FOUND)
   target_link_libraries(bench_core_benchmark benchmark::benchmark)
 endif()
+# The brain of the leg_node benchmarks (bench/node_bench.py): a roscpp program, no core.
+add_executable(bench_node_probe EXCLUDE_FROM_ALL bench/node_probe.cpp)
+target_include_directories(bench_node_probe PRIVATE ${YAMABICO_ROS_INCLUDES})
+target_link_libraries(bench_node_probe ${catkin_LIBRARIES})
+add_dependencies(bench_node_probe ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(bench_node_probe PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)

@@ -1,5 +1,6 @@
 #include "leg_node.h"
 
+#include <pthread.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,10 @@ namespace yamabico_leg {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
+
+// With a driven clock the control thread waits when this many messages are waiting to be
+// published (a few seconds of robot time at 100 Hz): memory stays bounded at any realtime_factor.
+constexpr std::size_t kDrivenPublishBacklog = 1000;
 
 double secondsSince(SteadyClock::time_point start) {
   return std::chrono::duration<double>(SteadyClock::now() - start).count();
@@ -74,7 +79,10 @@ const char* kVariableList = "XX YY DD SS XXO YYO DDO SSO VL VR";
 void PublishQueue::start() {
   std::lock_guard<std::mutex> lock(mutex_);
   stopping_ = false;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "leg_publish");  // for top -H, perf, bench/node_bench.py
+    run();
+  });
 }
 
 void PublishQueue::stop() {
@@ -83,6 +91,7 @@ void PublishQueue::stop() {
     stopping_ = true;
   }
   wake_.notify_all();
+  drained_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
@@ -90,9 +99,20 @@ void PublishQueue::push(std::function<void()> job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     jobs_.push_back(std::move(job));
-    max_depth_ = std::max(max_depth_, jobs_.size());
+    max_depth_ = std::max(max_depth_, jobs_.size() + running_);
   }
+  unflushed_ = true;
+}
+
+void PublishQueue::flush() {
+  if (!unflushed_) return;
+  unflushed_ = false;
   wake_.notify_one();
+}
+
+void PublishQueue::waitBelow(std::size_t limit) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  drained_.wait(lock, [&] { return stopping_ || jobs_.size() + running_ < limit; });
 }
 
 void PublishQueue::run() {
@@ -102,9 +122,12 @@ void PublishQueue::run() {
     if (jobs_.empty() && stopping_) return;
     std::deque<std::function<void()>> jobs;
     jobs.swap(jobs_);
+    running_ = jobs.size();
     lock.unlock();
     for (auto& job : jobs) job();
     lock.lock();
+    running_ = 0;
+    drained_.notify_all();
   }
 }
 
@@ -318,7 +341,10 @@ bool LegNode::start(std::string* error) {
   driver_->setTimeOrigin(ros_origin_);
   wall_origin_ = SteadyClock::now();
   running_ = true;
-  control_thread_ = std::thread([this] { controlLoop(); });
+  control_thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "leg_control");
+    controlLoop();
+  });
 
   const char* clock_names[] = {"wall (steady) clock", "simulated time (/clock)",
                                "simulated time, /clock driven by this node"};
@@ -358,6 +384,8 @@ void LegNode::advertise() {
   services_.push_back(nh_.advertiseService("leg/reset", &LegNode::resetService, this));
   services_.push_back(nh_.advertiseService("leg/terminate", &LegNode::terminateService, this));
   services_.push_back(nh_.advertiseService("leg/cancel", &LegNode::cancelService, this));
+  services_.push_back(
+      private_nh_.advertiseService("loop_statistics", &LegNode::loopStatisticsService, this));
 }
 
 void LegNode::stop() {
@@ -377,11 +405,11 @@ void LegNode::stop() {
   // Let roscpp's transport threads deliver those last replies.
   if (busy && ros::ok()) ros::WallDuration(0.2).sleep();
   ROS_INFO(
-      "leg_node: %lu ticks, %lu skipped; longest tick %.3f ms, longest prediction %.3f ms, "
-      "latest tick start %.3f ms after schedule; publish queue depth max %zu",
+      "leg_node: %lu ticks, %lu skipped in all; since %s: %s; longest prediction %.3f ms; "
+      "publish queue depth max %zu",
       static_cast<unsigned long>(ticks_), static_cast<unsigned long>(skipped_ticks_),
-      1e3 * max_tick_seconds_, 1e3 * max_prediction_seconds_, 1e3 * max_lateness_,
-      publish_queue_.maxDepth());
+      timing_reset_ ? "the last ~loop_statistics call" : "the start",
+      timing_.summary(period_).c_str(), 1e3 * max_prediction_seconds_, publish_queue_.maxDepth());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -406,8 +434,15 @@ bool LegNode::waitForTick(double engine_time) {
         remaining = (stamp(engine_time) - ros::Time::now()).toSec() > 0.0 ? 0.001 : 0.0;
         break;
     }
-    if (remaining <= 0.0) return true;
+    if (remaining <= 0.0) {
+      // Due (or late): still run the requests that are ready, so that a loop with no slack (a
+      // driven clock at a large realtime_factor) cannot starve them.
+      control_queue_.callAvailable(ros::WallDuration(0.0));
+      publish_queue_.flush();  // the replies of those requests
+      return true;
+    }
     control_queue_.callAvailable(ros::WallDuration(std::min(remaining, 0.05)));
+    publish_queue_.flush();
   }
 }
 
@@ -430,7 +465,7 @@ void LegNode::controlLoop() {
         late = (ros::Time::now() - stamp(t)).toSec();
         break;
     }
-    if (k > 0) max_lateness_ = std::max(max_lateness_, late);
+    if (k > 0) timing_.lateness.add(late);
     if (late > 5.0 * period_ && k > 0) {
       if (clock_mode_ == ClockMode::kDriven) {
         // Our own clock: slow down instead of racing to catch up.
@@ -441,11 +476,15 @@ void LegNode::controlLoop() {
         ROS_WARN_THROTTLE(5.0, "leg_node: control loop %.1f ms late; skipping %lu ticks",
                           1e3 * late, static_cast<unsigned long>(now_k - k));
         skipped_ticks_ += now_k - k;
+        timing_.skipped += now_k - k;
         k = now_k;
         continue;
       }
     }
     if (clock_mode_ == ClockMode::kDriven) {
+      // Our own clock may wait for the publisher thread: without this, a realtime_factor larger
+      // than the machine can serve grows the queue of messages without bound.
+      publish_queue_.waitBelow(kDrivenPublishBacklog);
       rosgraph_msgs::Clock clock;
       clock.clock = stamp(t);
       publish_queue_.push([this, clock] { clock_publisher_.publish(clock); });
@@ -476,9 +515,7 @@ void LegNode::tick(double t) {
   flushReplies();
 
   std::vector<core::PathSample> samples = engine_->takePathSamples();
-  if (!samples.empty()) {
-    publish_queue_.push([this, samples = std::move(samples)] { addPathSamples(samples); });
-  }
+  unsent_samples_.insert(unsent_samples_.end(), samples.begin(), samples.end());
   const double half = 0.5 * period_;
   if (t + half >= next_status_) {
     publishStatus(t);
@@ -486,6 +523,12 @@ void LegNode::tick(double t) {
     if (next_status_ <= t) next_status_ = t + 1.0 / options_.status_rate;
   }
   if (t + half >= next_odom_) {
+    // The travelled path goes to the publisher thread with the odometry, not every tick.
+    if (!unsent_samples_.empty()) {
+      publish_queue_.push(
+          [this, samples = std::move(unsent_samples_)] { addPathSamples(samples); });
+      unsent_samples_.clear();
+    }
     publishOdometry(t);
     next_odom_ += 1.0 / options_.odom_rate;
     if (next_odom_ <= t) next_odom_ = t + 1.0 / options_.odom_rate;
@@ -497,7 +540,8 @@ void LegNode::tick(double t) {
     next_path_ += 1.0 / options_.path_rate;
     if (next_path_ <= t) next_path_ = t + 1.0 / options_.path_rate;
   }
-  max_tick_seconds_ = std::max(max_tick_seconds_, secondsSince(start));
+  publish_queue_.flush();
+  timing_.duration.add(secondsSince(start));
 }
 
 void LegNode::flushReplies() {
@@ -759,6 +803,20 @@ bool LegNode::cancelService(std_srvs::Trigger::Request&, std_srvs::Trigger::Resp
   return true;
 }
 
+bool LegNode::loopStatisticsService(std_srvs::Trigger::Request& /*request*/,
+                                    std_srvs::Trigger::Response& response) {
+  std::string error;
+  response.success = call(
+      [this, &response] {
+        response.message = timing_.summary(period_);
+        timing_.reset();
+        timing_reset_ = true;
+      },
+      &error);
+  if (!response.success) response.message = error;
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Publish thread: travelled path, prediction, markers
 
@@ -794,7 +852,8 @@ void LegNode::publishPathAndMarkers(const ros::Time& when) {
 
 void LegNode::setPrediction(std::vector<core::PathSample> prediction, const ros::Time& when) {
   predicted_ = std::move(prediction);
-  marker_publisher_.publish(buildMarkers(when));
+  // Latched: a later subscriber gets the next path_rate publication.
+  if (marker_publisher_.getNumSubscribers() > 0) marker_publisher_.publish(buildMarkers(when));
 }
 
 visualization_msgs::MarkerArray LegNode::buildMarkers(const ros::Time& when) const {

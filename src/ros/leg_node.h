@@ -32,6 +32,7 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_loader.hpp>
 
+#include "loop_timing.h"
 #include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Get.h"
@@ -45,6 +46,8 @@
 namespace yamabico_leg {
 
 // A FIFO of jobs run by one thread (as realtime_tools' RealtimePublisher does for one topic).
+// One producer (the control thread) pushes the jobs of a tick and then flushes: the thread is
+// woken once per tick at most, not once per message (wake-ups are most of the node's CPU).
 class PublishQueue {
  public:
   PublishQueue() = default;
@@ -52,14 +55,23 @@ class PublishQueue {
   void start();
   // Runs the jobs already queued, then ends the thread.
   void stop();
+  // Queues a job; it runs after the next flush() (or earlier, if the thread is already awake).
   void push(std::function<void()> job);
+  // Wakes the thread if jobs were pushed since the last flush. Producer thread only.
+  void flush();
+  // Blocks until fewer than `limit` jobs are waiting or running, or the queue stops: back
+  // pressure for a producer that may slow down (the node driving its own clock).
+  void waitBelow(std::size_t limit);
   std::size_t maxDepth() const { return max_depth_; }
 
  private:
   void run();
   std::mutex mutex_;
   std::condition_variable wake_;
+  std::condition_variable drained_;
   std::deque<std::function<void()>> jobs_;
+  std::size_t running_ = 0;  // jobs taken by the thread and not finished yet
+  bool unflushed_ = false;   // producer side: pushed since the last flush()
   bool stopping_ = false;
   std::thread thread_;
   std::size_t max_depth_ = 0;
@@ -159,6 +171,10 @@ class LegNode {
   bool resetService(ResetInterval::Request& request, ResetInterval::Response& response);
   bool terminateService(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
   bool cancelService(std_srvs::Trigger::Request& request, std_srvs::Trigger::Response& response);
+  // Node-private (not SPEC): the loop statistics since the start or the previous call, then
+  // counting starts again (bench/node_bench.py measures windows with it).
+  bool loopStatisticsService(std_srvs::Trigger::Request& request,
+                             std_srvs::Trigger::Response& response);
   // Runs a control command on the loop; the result's message on failure.
   core::ExecuteResult executeControl(const core::ControlCommand& command);
 
@@ -194,10 +210,10 @@ class LegNode {
 
   // Loop statistics (control thread; read after stop()).
   uint64_t ticks_ = 0;
-  uint64_t skipped_ticks_ = 0;
-  double max_tick_seconds_ = 0.0;
+  uint64_t skipped_ticks_ = 0;  // since start (timing_ counts since its last reset)
   double max_prediction_seconds_ = 0.0;
-  double max_lateness_ = 0.0;
+  LoopTiming timing_;  // lateness and duration of every tick
+  bool timing_reset_ = false;
 
   // Threads.
   ros::CallbackQueue control_queue_;
@@ -207,6 +223,7 @@ class LegNode {
 
   // Publish thread state.
   std::deque<core::PathSample> travelled_;
+  std::vector<core::PathSample> unsent_samples_;  // control thread: not yet handed to travelled_
   std::vector<core::PathSample> predicted_;
 
   // ROS interface.

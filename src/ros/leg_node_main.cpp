@@ -1,21 +1,21 @@
 // leg_node: the leg subsystem behind the ROS interface of SPEC 5.
 #include <csignal>
+#include <ctime>
 
 #include <ros/ros.h>
 
 #include "leg_node.h"
 
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
-}  // namespace
-
 int main(int argc, char** argv) {
-  // Our own SIGINT handler: the node stops (and sends the final replies of what is still queued)
-  // while ROS is still up, then ROS shuts down.
+  // SIGINT and SIGTERM are blocked in every thread (the mask is inherited) and taken here with
+  // sigtimedwait: the node stops (and sends the final replies of what is still queued) while ROS
+  // is still up, then ROS shuts down. The main thread wakes once a second, not 20 times.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   ros::init(argc, argv, "leg_node", ros::init_options::NoSigintHandler);
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
   ros::AsyncSpinner spinner(2);  // services and topic callbacks; /clock with use_sim_time
   spinner.start();
   yamabico_leg::LegNode node{ros::NodeHandle(), ros::NodeHandle("~")};
@@ -29,7 +29,9 @@ int main(int argc, char** argv) {
     ros::shutdown();
     return 1;
   }
-  while (!g_stop && ros::ok()) ros::WallDuration(0.05).sleep();
+  const timespec one_second{1, 0};
+  while (ros::ok() && sigtimedwait(&stop_signals, nullptr, &one_second) < 0) {
+  }
   node.stop();
   ros::shutdown();
   return 0;

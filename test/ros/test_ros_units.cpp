@@ -8,6 +8,7 @@
 #include <tf2/utils.h>
 #include <pluginlib/class_loader.hpp>
 
+#include "loop_timing.h"
 #include "message_conversions.h"
 #include "robot_geometry.h"
 #include "yamabico_leg/wheel_driver.h"
@@ -212,6 +213,49 @@ TEST(Plugins, BothDriversAreDeclaredAndLoad) {
   }
   EXPECT_EQ(loader.createInstance("yamabico_leg/KinematicSimulator")->parameterNamespace(),
             "simulator");
+}
+
+// Samples k + 0.5 us for k = 0 .. 999: by hand, the q-quantile is the sample of rank
+// ceil(q * 1000), i.e. k = rank - 1, and the histogram reports the upper edge of its 1 us bin.
+TEST(DurationHistogram, QuantilesAreUpperBinEdges) {
+  DurationHistogram h;
+  EXPECT_EQ(h.quantile(0.5), 0.0);
+  for (int k = 0; k < 1000; ++k) h.add((k + 0.5) * 1e-6);
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_NEAR(h.quantile(0.5), 500e-6, 1e-12);    // rank 500: 499.5 us, bin [499, 500) us
+  EXPECT_NEAR(h.quantile(0.99), 990e-6, 1e-12);   // rank 990: 989.5 us
+  EXPECT_NEAR(h.quantile(1.0), 999.5e-6, 1e-12);  // the last bin's edge is capped by the max
+  EXPECT_NEAR(h.max(), 999.5e-6, 1e-15);
+  EXPECT_EQ(h.countAbove(899.9e-6), 100u);  // samples 900.5 .. 999.5 us
+}
+
+TEST(DurationHistogram, OverflowNegativeAndNaN) {
+  DurationHistogram h;
+  h.add(0.5);    // beyond the 0.1 s of bins: the overflow bin, reported as the max
+  h.add(-1e-3);  // a tick that started early counts as on time
+  h.add(std::nan(""));
+  EXPECT_EQ(h.count(), 3u);
+  EXPECT_EQ(h.quantile(1.0), 0.5);
+  EXPECT_EQ(h.quantile(0.5), 1e-6);  // two samples in the first bin
+  EXPECT_EQ(h.countAbove(0.01), 1u);
+  EXPECT_EQ(h.countAbove(1.0), 0u);
+}
+
+TEST(LoopTiming, SummaryAndReset) {
+  LoopTiming timing;
+  for (int k = 0; k < 10; ++k) {
+    timing.lateness.add(k < 9 ? 1.5e-4 : 0.02);  // one tick two periods late at 100 Hz
+    timing.duration.add(2e-5);
+  }
+  timing.skipped = 3;
+  const std::string line = timing.summary(0.01);
+  EXPECT_EQ(line.rfind("10 ticks, 3 skipped; tick start after schedule: median 0.151 ms", 0), 0u)
+      << line;
+  EXPECT_NE(line.find("max 20.000 ms, 1 of 10 ticks started more than a period late"),
+            std::string::npos)
+      << line;
+  timing.reset();
+  EXPECT_EQ(timing.summary(0.01).rfind("0 ticks, 0 skipped;", 0), 0u);
 }
 
 }  // namespace

@@ -307,6 +307,39 @@ TEST_F(Services, LegCmdPrintsTheRepliesAndWaitsForTheFinalOnes) {
   EXPECT_EQ(run(std::string(LEG_CMD_EXECUTABLE), &usage), 2) << usage;
 }
 
+// The node-private ~loop_statistics service: the statistics since the previous call, then the
+// counting starts again. At 100 Hz, 0.5 s of wall time between two calls is about 50 ticks.
+TEST_F(Services, LoopStatisticsCountTheTicksSinceThePreviousCall) {
+  std_srvs::Trigger first;
+  ASSERT_TRUE(ros::service::call("leg_node/loop_statistics", first));
+  ASSERT_TRUE(first.response.success) << first.response.message;
+  const ros::WallTime after_first = ros::WallTime::now();
+  ros::WallDuration(0.5).sleep();
+  const ros::WallTime before_second = ros::WallTime::now();
+  std_srvs::Trigger second;
+  ASSERT_TRUE(ros::service::call("leg_node/loop_statistics", second));
+  const double at_most = (ros::WallTime::now() - after_first).toSec();
+  const double at_least = (before_second - after_first).toSec();
+  ASSERT_TRUE(second.response.success) << second.response.message;
+  unsigned long long ticks = 0, skipped = 0, late = 0, counted = 0;
+  ASSERT_EQ(
+      std::sscanf(second.response.message.c_str(), "%llu ticks, %llu skipped;", &ticks, &skipped),
+      2)
+      << second.response.message;
+  ASSERT_EQ(std::sscanf(second.response.message.c_str() + second.response.message.find("max ") + 4,
+                        "%*f ms, %llu of %llu ticks", &late, &counted),
+            2)
+      << second.response.message;
+  // Between the two calls the loop ran (or skipped) one tick per 10 ms: at least the ticks of
+  // the sleep, at most those from the first call's return to the second's (+1 at each end).
+  EXPECT_GE(ticks + skipped + 1, static_cast<unsigned long long>(100.0 * at_least))
+      << second.response.message;
+  EXPECT_LE(ticks + skipped, static_cast<unsigned long long>(100.0 * at_most) + 1)
+      << second.response.message;
+  EXPECT_EQ(counted, ticks) << second.response.message;
+  EXPECT_LE(late, counted);
+}
+
 }  // namespace
 }  // namespace test
 }  // namespace yamabico_leg

@@ -1,0 +1,467 @@
+#!/usr/bin/env python3
+"""The leg_node benchmarks (issue 4, items 5, 6 and 7; bench/README.md): starts a private ROS
+master, leg_nodes and the probe (bench/node_probe.cpp) in the configurations below, measures
+the nodes' CPU from /proc and reads each node's own loop statistics from the summary line it logs
+when it stops. Prints markdown tables on stdout; raw outputs go to OUT_DIR. Exits 1 when a goal
+of issue 4 is missed, 2 when a run failed.
+
+    bench/node_bench.py LEG_NODE NODE_PROBE OUT_DIR [--quick]
+
+Run from an environment where the workspace's setup.bash is sourced (pluginlib finds the driver
+plugins through ROS_PACKAGE_PATH); bench/run does that.
+"""
+import contextlib
+import io
+import json
+import os
+import re
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import time
+import xmlrpc.client
+
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "default.yaml")
+SUMMARY = re.compile(
+    r"(?P<ticks>\d+) ticks, (?P<skipped>\d+) skipped; tick start after schedule: "
+    r"median (?P<late_median>[\d.]+) ms, p99 (?P<late_p99>[\d.]+) ms, p99\.9 (?P<late_p999>[\d.]+)"
+    r" ms, max (?P<late_max>[\d.]+) ms, (?P<late_ticks>\d+) of \d+ ticks started more than a "
+    r"period late; tick duration: median (?P<dur_median>[\d.]+) ms, p99 (?P<dur_p99>[\d.]+) ms, "
+    r"max (?P<dur_max>[\d.]+) ms")
+
+
+def log(message):
+    print("[node_bench] " + message, file=sys.stderr, flush=True)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def cpu_seconds(pid):
+    """utime + stime of the whole process (all its threads), in seconds."""
+    with open("/proc/%d/stat" % pid) as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK
+
+
+def cpu_by_thread(pid):
+    """{thread name: utime + stime seconds} of a process's threads (named threads: leg_control,
+    leg_publish; roscpp's own threads and the main thread keep the process name)."""
+    out = {}
+    task_dir = "/proc/%d/task" % pid
+    for tid in os.listdir(task_dir):
+        try:
+            with open(os.path.join(task_dir, tid, "stat")) as f:
+                head, tail = f.read().rsplit(")", 1)
+            fields = tail.split()
+            name = head.split("(", 1)[1]
+            out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12])) / CLK_TCK
+        except OSError:  # a thread that just ended
+            pass
+    return out
+
+
+def parse_summary(line, where):
+    match = SUMMARY.search(line)
+    if match is None:
+        raise RuntimeError("no loop statistics in %s" % where)
+    return {k: float(v) for k, v in match.groupdict().items()}
+
+
+def percentile(values, q):
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, max(0, int(-(-q * len(ordered) // 1)) - 1))]
+
+
+def ms(seconds):
+    return "%.2f" % (1e3 * seconds)
+
+
+class Bench:
+    def __init__(self, leg_node, probe, out):
+        self.leg_node, self.probe, self.out = leg_node, probe, out
+        os.makedirs(out, exist_ok=True)
+        self.env = dict(os.environ)
+        self.env.setdefault("ROS_HOSTNAME", "localhost")
+        self.env["ROS_MASTER_URI"] = "http://localhost:%d" % free_port()
+        self.env["ROS_LOG_DIR"] = os.path.join(out, "ros_log")
+        self.master = None
+        self.nodes = []  # (namespace, Popen, log path)
+        self.failed = False
+        self.missed = False
+
+    # --- processes ---------------------------------------------------------------------------
+    def start_master(self):
+        log_file = open(os.path.join(self.out, "roscore.log"), "w")
+        port = self.env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+        self.master = subprocess.Popen(["roscore", "-p", port], env=self.env, stdout=log_file,
+                                       stderr=subprocess.STDOUT, start_new_session=True)
+        proxy = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"])
+        for _ in range(300):
+            try:
+                proxy.getSystemState("/node_bench")
+                if self.lookup("/rosout"):
+                    return
+            except OSError:
+                pass
+            time.sleep(0.1)
+        raise RuntimeError("roscore did not come up (see roscore.log)")
+
+    def lookup(self, node):
+        code, _, _ = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"]).lookupNode(
+            "/node_bench", node)
+        return code == 1
+
+    def set_param(self, name, value):
+        xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"]).setParam("/node_bench", name, value)
+
+    def start_node(self, ns, params, tag):
+        path = os.path.join(self.out, "leg_node.%s.log" % tag)
+        # config/default.yaml first (as leg.launch does), then this run's own values.
+        subprocess.run(["rosparam", "load", CONFIG, "%s/leg_node" % ns.rstrip("/")], env=self.env,
+                       check=True)
+        for name, value in params.items():  # on the master: exact types, no command-line parsing
+            self.set_param("%s/leg_node/%s" % (ns.rstrip("/"), name), value)
+        process = subprocess.Popen([self.leg_node, "__ns:=" + ns], env=self.env,
+                                   stdout=open(path, "w"), stderr=subprocess.STDOUT)
+        self.nodes.append((ns, process, path))
+        for _ in range(300):
+            if self.lookup("%s/leg_node" % ns.rstrip("/")) and self.has_service(ns):
+                return process
+            if process.poll() is not None:
+                break
+            time.sleep(0.1)
+        raise RuntimeError("leg_node in %s did not start (see %s)" % (ns, path))
+
+    def has_service(self, ns):
+        _, _, state = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"]).getSystemState(
+            "/node_bench")
+        return any(name == "%s/leg/execute" % ns.rstrip("/") for name, _ in state[2])
+
+    def stop_nodes(self):
+        """SIGINT every node, wait, and return their parsed summary lines (dicts)."""
+        for _, process, _ in self.nodes:
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)
+        summaries = []
+        for ns, process, path in self.nodes:
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+            with open(path) as f:
+                lines = [line for line in f if SUMMARY.search(line)]
+            summary = parse_summary(lines[-1] if lines else "", path)
+            summary["ns"] = ns
+            summaries.append(summary)
+        proxy = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"])
+        for ns, _, _ in self.nodes:  # the next run in this namespace starts from its own values
+            proxy.deleteParam("/node_bench", "%s/leg_node" % ns.rstrip("/"))
+        self.nodes = []
+        return summaries
+
+    def stop_master(self):
+        if self.master and self.master.poll() is None:
+            os.killpg(self.master.pid, signal.SIGINT)
+            try:
+                self.master.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.master.pid, signal.SIGKILL)
+        self.master = None
+
+    def probe_run(self, args, tag, on_line=None, timeout=3600):
+        """Runs node_probe; returns its last JSON object. on_line(obj) sees every JSON line."""
+        err = open(os.path.join(self.out, "probe.%s.err" % tag), "w")
+        process = subprocess.Popen([self.probe] + args, env=self.env, stdout=subprocess.PIPE,
+                                   stderr=err, text=True)
+        result = None
+        deadline = time.time() + timeout
+        with open(os.path.join(self.out, "probe.%s.json" % tag), "w") as raw:
+            for line in process.stdout:
+                raw.write(line)
+                obj = json.loads(line)
+                if on_line:
+                    on_line(obj, process.pid)
+                result = obj
+                if time.time() > deadline:
+                    process.kill()
+        if process.wait() != 0 or result is None:
+            raise RuntimeError("node_probe %s failed (see probe.%s.err)" % (" ".join(args), tag))
+        return result
+
+    # --- item 5 ----------------------------------------------------------------------------
+    def node_params(self, rate, driver="yamabico_leg/KinematicSimulator", **extra):
+        params = {"control_rate": float(rate), "status_rate": 50.0, "odom_rate": 50.0,
+                  "publish_tf": True, "driver": driver}
+        params.update(extra)
+        return params
+
+    def latency(self, trials):
+        rows = []
+        for driver, rate in (("yamabico_leg/JointTopicDriver", 100), ("yamabico_leg/JointTopicDriver",
+                              1000), ("yamabico_leg/KinematicSimulator", 100)):
+            short = driver.split("/")[1]
+            tag = "latency.%s.%d" % (short, rate)
+            log("latency: %s at %d Hz, %d commands" % (short, rate, trials))
+            self.start_node("/", self.node_params(rate, driver), tag)
+            try:
+                result = self.probe_run(["latency", "/", str(trials), str(1.0 / rate)], tag)
+            finally:
+                self.stop_nodes()
+            goal = 1.0 / rate + 1e-3
+            for what, key in (("STARTED reply", "started"), ("first changed set-point",
+                                                              "setpoint")):
+                values = result[key]
+                if not values:
+                    continue
+                met = max(values) <= goal
+                self.missed |= not met
+                rows.append("| %s | %d | %s | %d | %s | %s | %s | %s | <= %s | %s |" % (
+                    short, rate, what, len(values), ms(min(values)), ms(statistics.median(values)),
+                    ms(percentile(values, 0.99)), ms(max(values)), ms(goal),
+                    "yes" if met else "**no**"))
+        print("Latency from publishing `leg/command_text` (one `gostraight ... and stop` with the "
+              "robot idle, sent at a random phase of the control period) to its STARTED reply on "
+              "`leg/reply` and to the first changed wheel set-point on the JointTopicDriver's "
+              "command topic, as received by the probe (ms); status, odom and tf at 50 Hz.")
+        print()
+        print("| driver | control Hz | to | commands | min | median | p99 | max | goal | met (max) |")
+        print("| --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+        for row in rows:
+            print(row)
+        print()
+
+    def cpu(self, seconds):
+        rows = []
+        baseline = self.probe_run(["baseline", "100", str(min(seconds, 10.0))], "baseline")
+        for rate, moving in ((100, False), (100, True), (1000, True)):
+            tag = "cpu.%d.%s" % (rate, "moving" if moving else "idle")
+            log("cpu: %d Hz, %s, %.0f s" % (rate, "moving" if moving else "idle", seconds))
+            node = self.start_node("/", self.node_params(rate), tag)
+            window = {}
+
+            def mark(key):
+                window["t" + key] = time.monotonic()
+                window["c" + key] = cpu_seconds(node.pid)
+                window["threads" + key] = cpu_by_thread(node.pid)
+
+            def on_line(obj, probe_pid):
+                if obj["mode"] == "drive_window_open":
+                    mark("0")
+                elif obj["mode"] == "drive_window_closed":
+                    mark("1")
+
+            try:
+                if moving:
+                    result = self.probe_run(["drive", str(seconds), "/"], tag, on_line)
+                else:
+                    time.sleep(2.0)
+                    mark("0")
+                    time.sleep(seconds)
+                    mark("1")
+                    result = None
+            finally:
+                summary = self.stop_nodes()[0]
+            if result:  # the window only, not the start-up
+                summary = parse_summary(result["loop_statistics"][0], "the probe's output")
+            wall = window["t1"] - window["t0"]
+            share = (window["c1"] - window["c0"]) / wall
+            threads = {name: (window["threads1"].get(name, 0.0) - before) / wall
+                       for name, before in window["threads0"].items()}
+            control = threads.pop("leg_control", 0.0)
+            publish = threads.pop("leg_publish", 0.0)
+            others = sum(threads.values())
+            goal = 0.02 if rate == 100 else None
+            met = "-" if goal is None else ("yes" if share <= goal else "**no**")
+            self.missed |= met == "**no**"
+            rates = "-"
+            if result:
+                rates = "%.1f / %.1f / %.1f" % (result["status_rate"][0], result["odom_rate"][0],
+                                                result["tf_rate"])
+            rows.append("| %d | %s | %.1f | **%.2f%%** | %.2f%% | %.2f%% | %.2f%% | %s | %s | %s "
+                        "| %.3f / %.3f | %d |" % (
+                            rate, "moving" if moving else "idle", wall, 100 * share,
+                            100 * control, 100 * publish, 100 * others, "<= 2%" if goal else "-",
+                            met, rates, summary["dur_median"], summary["dur_p99"],
+                            summary["late_ticks"]))
+        print("CPU of `leg_node` (utime + stime from /proc, over the window) with the ideal "
+              "simulator, status, odom and tf at 50 Hz and a subscriber on each; \"moving\": a "
+              "queue of turns, straights and spins (a transient every 1-3 s, the predicted path "
+              "redone at each command start). By thread: `leg_control` (the control loop), "
+              "`leg_publish` (serializes and hands the messages to roscpp), the others (roscpp's "
+              "poll thread that writes to the sockets, its XML-RPC, rosout and spinner threads, "
+              "main).")
+        print()
+        print("| control Hz | robot | window s | CPU, % of one core | leg_control | leg_publish | "
+              "roscpp + main | goal | met | received status / odom / tf Hz | tick duration "
+              "median / p99 ms | ticks > 1 period late |")
+        print("| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: |")
+        for row in rows:
+            print(row)
+        print()
+        print("What a wake-up costs here: a bare thread that only sleeps to 100 Hz deadlines (no "
+              "ROS, `node_probe baseline`) uses %.2f%% of a core on this machine (a virtual "
+              "machine: %.0f us of CPU per wake-up). leg_node at 100 Hz wakes its control thread "
+              "100 times a second and, with three topics at 50 Hz, its publisher thread 50 and "
+              "roscpp's poll thread about 150 times." % (
+                  100 * baseline["cpu_seconds"] / baseline["wall_seconds"],
+                  1e6 * baseline["cpu_seconds"] / (baseline["rate"] * baseline["wall_seconds"])))
+        print()
+
+    # --- item 6 ----------------------------------------------------------------------------
+    def realtime(self, factors, wall_target):
+        rows = []
+        self.set_param("/use_sim_time", True)
+        try:
+            for factor in factors:
+                sim = min(2000.0, max(60.0, factor * wall_target))
+                tag = "realtime.%g" % factor
+                log("realtime_factor %g: %.0f simulated s" % (factor, sim))
+                self.start_node("/", self.node_params(100, drive_clock=True,
+                                                      realtime_factor=float(factor)), tag)
+                try:
+                    result = self.probe_run(["realtime", "/", str(sim)], tag)
+                finally:
+                    summary = self.stop_nodes()[0]
+                achieved = result["sim_seconds"] / result["wall_seconds"]
+                rows.append("| %g | %d | %.1f | %.2f | %.1f | %.3f | %d | %d |" % (
+                    factor, result["commands"], result["sim_seconds"], result["wall_seconds"],
+                    achieved, summary["dur_median"], summary["skipped"],
+                    result["other_replies"]))
+        finally:
+            self.set_param("/use_sim_time", False)
+        print("Simulated seconds per wall second of `leg_node` driving /clock (`use_sim_time`, "
+              "`drive_clock`, `~realtime_factor`) at 100 Hz control with the ideal simulator, "
+              "status and odom at 50 Hz: a queue of straights and half turns, from the stamp of its "
+              "first STARTED reply to that of its last TERMINATED one, over the wall time between "
+              "their arrivals. When a tick takes longer than the factor allows, the node slows its "
+              "clock rather than skipping ticks.")
+        print()
+        print("| realtime_factor | commands | simulated s | wall s | simulated s per wall s | "
+              "tick median ms | skipped ticks | replies other than ACCEPTED/STARTED/TERMINATED |")
+        print("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+        for row in rows:
+            print(row)
+        print()
+
+    # --- item 7 ----------------------------------------------------------------------------
+    def scale(self, robots, seconds):
+        namespaces = ["/robot%02d" % i for i in range(robots)]
+        log("scale: starting %d leg_nodes at 100 Hz" % robots)
+        processes = []
+        for ns in namespaces:
+            name = ns.strip("/")
+            processes.append(self.start_node(ns, self.node_params(
+                100, odom_frame=name + "/odom", base_frame=name + "/base_link"), "scale." + name))
+        window = {}
+        master_pids = [int(p) for p in subprocess.run(
+            ["pgrep", "-f", "-g", str(os.getpgid(self.master.pid)), "rosmaster|rosout"],
+            capture_output=True, text=True).stdout.split()]
+
+        def on_line(obj, probe_pid):
+            key = {"drive_window_open": "0", "drive_window_closed": "1"}.get(obj["mode"])
+            if key:
+                window["t" + key] = time.monotonic()
+                window["n" + key] = [cpu_seconds(p.pid) for p in processes]
+                window["m" + key] = sum(cpu_seconds(p) for p in master_pids)
+                window["p" + key] = cpu_seconds(probe_pid)
+
+        log("scale: all moving for %.0f s" % seconds)
+        try:
+            result = self.probe_run(["drive", str(seconds)] + namespaces, "scale", on_line)
+        finally:
+            self.stop_nodes()
+        summaries = [parse_summary(line, "the probe's output")
+                     for line in result["loop_statistics"]]
+        for ns, summary in zip(namespaces, summaries):
+            summary["ns"] = ns
+        wall = window["t1"] - window["t0"]
+        shares = [(b - a) / wall for a, b in zip(window["n0"], window["n1"])]
+        print("%d `leg_node`s in %d namespaces under one master at 100 Hz on this %d-core machine, "
+              "all moving at once (ideal simulator, status, odom and tf at 50 Hz, one probe "
+              "subscribed to all of it) for %.0f s. Per node, over that window: CPU; and from the "
+              "node's own loop statistics (its `~loop_statistics` service): how late each tick "
+              "started after its scheduled instant, the ticks started more than a period "
+              "(10 ms) late and the ticks skipped (a tick more than 5 periods late)." % (
+                  robots, robots, os.cpu_count(), wall))
+        print()
+        print("| robot | CPU, % of one core | ticks | tick start late: median / p99 / p99.9 / max ms"
+              " | ticks > 1 period late | skipped | received status / odom Hz | kept its period |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+        kept_all = True
+        for i, (share, summary) in enumerate(zip(shares, summaries)):
+            kept = summary["skipped"] == 0 and summary["late_p999"] < 10.0
+            kept_all &= kept
+            print("| %s | %.2f%% | %d | %.3f / %.3f / %.3f / %.3f | %d | %d | %.1f / %.1f | %s |" % (
+                summary["ns"], 100 * share, summary["ticks"], summary["late_median"],
+                summary["late_p99"], summary["late_p999"], summary["late_max"],
+                summary["late_ticks"], summary["skipped"], result["status_rate"][i],
+                result["odom_rate"][i], "yes" if kept else "**no**"))
+        self.missed |= not kept_all
+        print()
+        total = sum(shares)
+        print("- All %d nodes: %.1f%% of one core in all (%.2f%% each on average) of the %d cores' "
+              "%d%%; the master (rosmaster + rosout, %d processes) %.2f%%, the probe %.1f%%." % (
+                  robots, 100 * total, 100 * total / robots, os.cpu_count(), 100 * os.cpu_count(),
+                  len(master_pids), 100 * (window["m1"] - window["m0"]) / wall,
+                  100 * (window["p1"] - window["p0"]) / wall))
+        print("- Every node kept its control period (no tick skipped, 99.9%% of the ticks started "
+              "less than a period late): %s." % ("yes" if kept_all else "**no**"))
+        print("- tf messages received by the probe: %.0f per second (%d robots x 50 Hz = %d)." % (
+            result["tf_rate"], robots, 50 * robots))
+        print()
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    quick = "--quick" in sys.argv
+    if len(args) != 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    bench = Bench(*args)
+    status = 0
+    # Each item's tables go to stdout and to OUT_DIR/node_ITEM.md (bench/run files them in order).
+    sections = [
+        ("5", "5. Node latency and CPU",
+         lambda: (bench.latency(20 if quick else 100), bench.cpu(5.0 if quick else 20.0))),
+        ("6", "6. Simulated time: leg_node with realtime_factor",
+         lambda: bench.realtime([10, 1e6] if quick else [10, 100, 1000, 1e6], 5.0)),
+        ("7", "7. Scale: 20 robots",
+         lambda: bench.scale(20, 5.0 if quick else 30.0)),
+    ]
+    try:
+        bench.start_master()
+        for item, title, run in sections:
+            text = io.StringIO()
+            try:
+                with contextlib.redirect_stdout(text):
+                    run()
+            finally:
+                with open(os.path.join(bench.out, "node_%s.md" % item), "w") as f:
+                    f.write(text.getvalue())
+                print("## " + title + "\n")
+                print(text.getvalue(), flush=True)
+    except (RuntimeError, OSError, ValueError, KeyError) as e:
+        log("failed: %s" % e)
+        print("\n(node benchmark failed: %s)" % e)
+        with open(os.path.join(bench.out, "node_failure.md"), "w") as f:
+            f.write("(node benchmark failed: %s)\n" % e)
+        status = 2
+    finally:
+        try:
+            bench.stop_nodes()
+        except RuntimeError:
+            pass
+        bench.stop_master()
+    return status or (1 if bench.missed else 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
