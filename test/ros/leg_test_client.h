@@ -233,5 +233,21 @@ inline Pose integrate(Pose p, double vl0, double vr0, double al, double ar, doub
   return out;
 }
 
+// The main() of the rostests: gtest and ROS initialised, `threads` spinner threads (the tests
+// wait for replies while the callbacks run), then every test. `before_tests` (if any) runs after
+// ros::init, e.g. to subscribe from the very start.
+inline int runRostests(int argc, char** argv, const char* node_name, int threads = 2,
+                       const std::function<void()>& before_tests = nullptr) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, node_name);
+  if (before_tests) before_tests();
+  ros::AsyncSpinner spinner(threads);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}
+
 }  // namespace test
 }  // namespace yamabico_leg

@@ -52,12 +52,5 @@ TEST(DriverFault, AbortsCancelsStopsAndKeepsServing) {
 }  // namespace yamabico_leg
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_driver_fault");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return yamabico_leg::test::runRostests(argc, argv, "test_driver_fault");
 }

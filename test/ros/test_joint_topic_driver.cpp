@@ -115,12 +115,5 @@ TEST(JointTopicDriver, DrivesAFakeBaseAndAbortsOnStaleJointStates) {
 }  // namespace yamabico_leg
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_joint_topic_driver");
-  ros::AsyncSpinner spinner(3);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return yamabico_leg::test::runRostests(argc, argv, "test_joint_topic_driver", 3);
 }

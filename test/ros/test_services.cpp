@@ -345,12 +345,5 @@ TEST_F(Services, LoopStatisticsCountTheTicksSinceThePreviousCall) {
 }  // namespace yamabico_leg
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_services");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return yamabico_leg::test::runRostests(argc, argv, "test_services");
 }

@@ -85,15 +85,10 @@ TEST(UrdfGeometry, MissingJointOrCylinderIsAClearError) {
 }  // namespace yamabico_leg
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_urdf_geometry");
   // Listen from the start: the two failing nodes are started 3 s after the launch.
-  ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe("/rosout", 1000, yamabico_leg::test::onLog);
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  ros::Subscriber sub;
+  return yamabico_leg::test::runRostests(argc, argv, "test_urdf_geometry", 2, [&sub] {
+    ros::NodeHandle nh;
+    sub = nh.subscribe("/rosout", 1000, yamabico_leg::test::onLog);
+  });
 }
