@@ -14,14 +14,33 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// The quadrature starts from panels that turn by at most this much, so that its five samples
+// The quadrature starts from panels that turn by at most this much, so that its seven samples
 // cannot alias a fast turn; adaptivity then takes care of the rest (transients, lag).
 constexpr double kMaxPanelTurn = 0.1;  // rad
 constexpr double kMaxPanels = 1e8;
-// Position tolerance of the quadrature per second of motion (the Richardson-corrected result is
-// usually far better than this).
+// Position tolerance of the quadrature per second of motion (the Kronrod result is usually far
+// better than this: the estimate is the error of the embedded 3-point Gauss rule).
 constexpr double kToleranceRate = 1e-12;  // m/s
 constexpr int kMaxDepth = 30;
+
+// The 7-point Gauss-Kronrod rule on [-1, 1] and its embedded 3-point Gauss rule (nodes 0 and
+// +-0.7746, weights 8/9 and 5/9), to 19 digits (computed with mpmath). Kronrod is exact for
+// polynomials of degree 11, Gauss of degree 5; their difference estimates the error. It is not the
+// engine's rule (Gauss-Legendre 6-point in path_integration.cpp): the ground truth stays
+// independent.
+constexpr int kNodes = 7;
+constexpr double kNode[kNodes] = {
+    -0.9604912687080202834, -0.7745966692414833770, -0.4342437493468025580, 0.0,
+    0.4342437493468025580,  0.7745966692414833770,  0.9604912687080202834};
+constexpr double kKronrodWeight[kNodes] = {
+    0.1046562260264672652, 0.2684880898683334407, 0.4013974147759622229, 0.4509165386584741423,
+    0.4013974147759622229, 0.2684880898683334407, 0.1046562260264672652};
+
+// The Taylor coefficients (-1)^k / (2k)! of cos and (-1)^k / (2k+1)! of sin, k = 1..6.
+constexpr double kCosTerm[6] = {-1.0 / 2,    1.0 / 24,       -1.0 / 720,
+                                1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600};
+constexpr double kSinTerm[6] = {-1.0 / 6,     1.0 / 120,       -1.0 / 5040,
+                                1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800};
 
 std::string number(double value) {
   std::ostringstream os;
@@ -97,7 +116,8 @@ struct WheelMotion {
       : c(setpoint),
         a(acceleration),
         tau(time_constant),
-        lag(time_constant > 0.0 ? w0 - setpoint + acceleration * time_constant : 0.0) {}
+        lag(time_constant > 0.0 ? w0 - setpoint + acceleration * time_constant : 0.0),
+        start(time_constant > 0.0 ? w0 : setpoint) {}
 
   double velocity(double s) const {
     if (tau <= 0.0) return c + a * s;
@@ -110,6 +130,45 @@ struct WheelMotion {
   }
 
   double c, a, tau, lag;
+  double start;  // velocity(0), exactly
+};
+
+// The centre on one piece, s seconds from its start: its speed and its turn (heading change) as
+// one closed form each, the two wheels' terms summed once per piece rather than at every sample:
+//   v(s) = v0 + v1 s + vl (e^(-s/tau) - 1),   phi(s) = s (p0 + p1 s) + pl (e^(-s/tau) - 1),
+// from w(s) = w0 + a s + lag (e^(-s/tau) - 1) per wheel. Without a lag (Lag false) there is no
+// exponential at all: v is linear, phi quadratic. The lag branch is thus taken once per piece.
+template <bool Lag>
+struct CentreMotion {
+  CentreMotion(const WheelMotion& left, const WheelMotion& right, double left_ground,
+               double right_ground, double tread)
+      : v0(0.5 * (right_ground * right.start + left_ground * left.start)),
+        v1(0.5 * (right_ground * right.a + left_ground * left.a)),
+        vl(0.5 * (right_ground * right.lag + left_ground * left.lag)),
+        p0((right_ground * (right.c - right.a * right.tau) -
+            left_ground * (left.c - left.a * left.tau)) /
+           tread),
+        p1(0.5 * (right_ground * right.a - left_ground * left.a) / tread),
+        yl((right_ground * right.lag - left_ground * left.lag) / tread),
+        pl(-right.tau * yl),
+        tau(right.tau) {}
+
+  void at(double s, double* v, double* phi) const {
+    if (Lag) {
+      const double em1 = std::expm1(-s / tau);
+      *v = v0 + v1 * s + vl * em1;
+      *phi = s * (p0 + p1 * s) + pl * em1;
+    } else {
+      *v = v0 + v1 * s;
+      *phi = s * (p0 + p1 * s);
+    }
+  }
+  double yawRate(double s) const {
+    const double rate = p0 + 2.0 * p1 * s;
+    return Lag ? rate + yl * std::exp(-s / tau) : rate;
+  }
+
+  double v0, v1, vl, p0, p1, yl, pl, tau;
 };
 
 struct XY {
@@ -117,68 +176,109 @@ struct XY {
   double y = 0.0;
 };
 XY operator+(const XY& p, const XY& q) { return {p.x + q.x, p.y + q.y}; }
-XY operator-(const XY& p, const XY& q) { return {p.x - q.x, p.y - q.y}; }
 XY operator*(const XY& p, double k) { return {p.x * k, p.y * k}; }
 
-// Adaptive Simpson on [a, b] given the samples at a, the middle and b, and the whole-interval
-// Simpson estimate; returns the Richardson-corrected integral.
-template <typename F>
-XY adaptiveSimpson(const F& f, double a, double b, const XY& fa, const XY& fm, const XY& fb,
-                   const XY& whole, double tolerance, int depth) {
-  const double m = 0.5 * (a + b);
-  const XY flm = f(0.5 * (a + m));
-  const XY frm = f(0.5 * (m + b));
-  const XY left = (fa + flm * 4.0 + fm) * ((m - a) / 6.0);
-  const XY right = (fm + frm * 4.0 + fb) * ((b - m) / 6.0);
-  const XY delta = left + right - whole;
-  if (depth <= 0 || std::max(std::abs(delta.x), std::abs(delta.y)) <= 15.0 * tolerance) {
-    return left + right + delta * (1.0 / 15.0);
+// cos x and sin x by their Taylor series to the Terms-th terms, which must be as exact as libm for
+// |x| (see cosSin).
+template <int Terms>
+void seriesCosSin(double x, double* cos_x, double* sin_x) {
+  const double z = x * x;
+  double c = kCosTerm[Terms - 1];
+  double s = kSinTerm[Terms - 1];
+  for (int j = Terms - 2; j >= 0; --j) {
+    c = kCosTerm[j] + z * c;
+    s = kSinTerm[j] + z * s;
   }
-  return adaptiveSimpson(f, a, m, fa, flm, fm, left, 0.5 * tolerance, depth - 1) +
-         adaptiveSimpson(f, m, b, fm, frm, fb, right, 0.5 * tolerance, depth - 1);
+  *cos_x = 1.0 + z * c;
+  *sin_x = x + x * z * s;
 }
 
-// The motion of the centre over `duration` seconds of the two wheel motions, from heading
-// `theta0`; `left_ground` and `right_ground` are the ground travel per joint radian (true radius
-// times slip). theta and s are exact; x and y are the quadrature of v (cos, sin) theta.
-PathState poseIncrement(const WheelMotion& left, const WheelMotion& right, double left_ground,
-                        double right_ground, double tread, double duration, double theta0) {
-  const auto turned = [&](double s) {
-    return (right_ground * right.angle(s) - left_ground * left.angle(s)) / tread;
-  };
-  const auto yaw_rate = [&](double s) {
-    return (right_ground * right.velocity(s) - left_ground * left.velocity(s)) / tread;
-  };
-  const auto integrand = [&](double s) {
-    const double v = 0.5 * (right_ground * right.velocity(s) + left_ground * left.velocity(s));
-    const double theta = theta0 + turned(s);
-    return XY{v * std::cos(theta), v * std::sin(theta)};
-  };
+// cos and sin of N angles whose largest magnitude is `largest`. The quadrature's angles are small
+// (measured from a panel's middle: about kMaxPanelTurn / 2 at most, 0.01 rad or less on a control
+// tick), where a short Taylor series is as exact as libm and much cheaper than sincos, which made
+// the bulk of the cost: the first terms left out are below 3e-19 relative at each bound. Beyond
+// 0.25 rad (a panel whose turn its yaw-rate samples underestimated, a long piece) libm.
+template <int N>
+void cosSin(const double* x, double largest, double* cos_x, double* sin_x) {
+  if (largest <= 1.0 / 64) {
+    for (int k = 0; k < N; ++k) seriesCosSin<3>(x[k], &cos_x[k], &sin_x[k]);
+  } else if (largest <= 1.0 / 16) {
+    for (int k = 0; k < N; ++k) seriesCosSin<4>(x[k], &cos_x[k], &sin_x[k]);
+  } else if (largest <= 0.25) {
+    for (int k = 0; k < N; ++k) seriesCosSin<6>(x[k], &cos_x[k], &sin_x[k]);
+  } else {
+    for (int k = 0; k < N; ++k) {
+      cos_x[k] = std::cos(x[k]);
+      sin_x[k] = std::sin(x[k]);
+    }
+  }
+}
 
+// The integral over [a, b] of v(s) (cos, sin)(phi(s) - phi_base): the centre's motion in the frame
+// of heading phi_base, by adaptive Gauss-Kronrod 3/7 (bisecting while the Kronrod and Gauss
+// results differ by more than `tolerance` in the 1-norm, which bounds the difference in any
+// frame's max-norm). On a control tick the first 7 samples are enough: the Gauss error goes as
+// h^7, where Simpson's (h^5) made most transient ticks bisect.
+template <bool Lag>
+XY gaussKronrod(const CentreMotion<Lag>& motion, double phi_base, double a, double b,
+                double tolerance, int depth) {
+  const double centre = 0.5 * (a + b);
+  const double half = 0.5 * (b - a);
+  double v[kNodes], angle[kNodes], cos_angle[kNodes], sin_angle[kNodes];
+  double largest = 0.0;
+  for (int k = 0; k < kNodes; ++k) {
+    double phi;
+    motion.at(centre + half * kNode[k], &v[k], &phi);
+    angle[k] = phi - phi_base;
+    largest = std::max(largest, std::abs(angle[k]));
+  }
+  cosSin<kNodes>(angle, largest, cos_angle, sin_angle);
+  double fx[kNodes], fy[kNodes];
+  XY kronrod;
+  for (int k = 0; k < kNodes; ++k) {
+    fx[k] = v[k] * cos_angle[k];
+    fy[k] = v[k] * sin_angle[k];
+    kronrod.x += kKronrodWeight[k] * fx[k];
+    kronrod.y += kKronrodWeight[k] * fy[k];
+  }
+  const double error_x = kronrod.x - (5.0 / 9.0 * (fx[1] + fx[5]) + 8.0 / 9.0 * fx[3]);
+  const double error_y = kronrod.y - (5.0 / 9.0 * (fy[1] + fy[5]) + 8.0 / 9.0 * fy[3]);
+  if (depth <= 0 || half * (std::abs(error_x) + std::abs(error_y)) <= tolerance) {
+    return kronrod * half;
+  }
+  return gaussKronrod(motion, phi_base, a, centre, 0.5 * tolerance, depth - 1) +
+         gaussKronrod(motion, phi_base, centre, b, 0.5 * tolerance, depth - 1);
+}
+
+// The displacement of the centre over `duration` seconds of `motion`, from heading `theta0`: the
+// quadrature of v (cos, sin) theta, in panels. Each panel is integrated in the frame of its middle
+// heading theta0 + phi(middle) and rotated once, by phi(middle) and then (the sum) by theta0: one
+// sincos per piece instead of one per sample, the samples' angles stay small (cheap, see cosSin),
+// and the rounding of theta0 + phi (up to half an ulp of a heading of hundreds of radians) never
+// enters: on long runs its random walk over the panels would cost a few 1e-13 m.
+template <bool Lag>
+XY positionIncrement(const CentreMotion<Lag>& motion, double duration, double theta0) {
   const double turn =
-      duration * std::max({std::abs(yaw_rate(0.0)), std::abs(yaw_rate(0.5 * duration)),
-                           std::abs(yaw_rate(duration))});
-  const int panels =
-      static_cast<int>(std::min(kMaxPanels, std::max(1.0, std::ceil(turn / kMaxPanelTurn))));
-  XY sum;
+      duration * std::max({std::abs(motion.yawRate(0.0)), std::abs(motion.yawRate(0.5 * duration)),
+                           std::abs(motion.yawRate(duration))});
+  const int panels = turn <= kMaxPanelTurn
+                         ? 1
+                         : static_cast<int>(std::min(kMaxPanels, std::ceil(turn / kMaxPanelTurn)));
+  XY sum;  // in the frame of theta0
   double a = 0.0;
-  XY fa = integrand(a);
   for (int i = 1; i <= panels; ++i) {
     const double b = i == panels ? duration : duration * i / panels;
-    const XY fm = integrand(0.5 * (a + b));
-    const XY fb = integrand(b);
-    const XY whole = (fa + fm * 4.0 + fb) * ((b - a) / 6.0);
-    sum = sum +
-          adaptiveSimpson(integrand, a, b, fa, fm, fb, whole, kToleranceRate * (b - a), kMaxDepth);
+    double v, phi_middle;
+    motion.at(0.5 * (a + b), &v, &phi_middle);
+    const XY local = gaussKronrod(motion, phi_middle, a, b, kToleranceRate * (b - a), kMaxDepth);
+    double c, s;
+    cosSin<1>(&phi_middle, std::abs(phi_middle), &c, &s);
+    sum = sum + XY{c * local.x - s * local.y, s * local.x + c * local.y};
     a = b;
-    fa = fb;
   }
-  PathState increment;
-  increment.x = sum.x;
-  increment.y = sum.y;
-  increment.theta = turned(duration);
-  increment.s = 0.5 * (right_ground * right.angle(duration) + left_ground * left.angle(duration));
-  return increment;
+  const double c = std::cos(theta0);
+  const double s = std::sin(theta0);
+  return {c * sum.x - s * sum.y, s * sum.x + c * sum.y};
 }
 
 // Kahan summation: over a long run the many small increments would otherwise drift by rounding
@@ -303,14 +403,23 @@ void KinematicSimulator::advanceTo(double time) {
     const double duration = end - t;
     const WheelMotion left(piece.left, piece.left_acceleration, left_velocity_, tau);
     const WheelMotion right(piece.right, piece.right_acceleration, right_velocity_, tau);
-    const PathState increment =
-        poseIncrement(left, right, left_ground, right_ground, tread_, duration, true_pose_.theta);
-    addCompensated(increment.x, &true_pose_.x, &pose_compensation_.x);
-    addCompensated(increment.y, &true_pose_.y, &pose_compensation_.y);
-    addCompensated(increment.theta, &true_pose_.theta, &pose_compensation_.theta);
-    addCompensated(increment.s, &true_pose_.s, &pose_compensation_.s);
-    addCompensated(left.angle(duration), &left_angle_, &left_angle_compensation_);
-    addCompensated(right.angle(duration), &right_angle_, &right_angle_compensation_);
+    const XY moved =
+        tau > 0.0
+            ? positionIncrement(CentreMotion<true>(left, right, left_ground, right_ground, tread_),
+                                duration, true_pose_.theta)
+            : positionIncrement(CentreMotion<false>(left, right, left_ground, right_ground, tread_),
+                                duration, true_pose_.theta);
+    // theta and s are exact: the closed-form joint angles, each computed once.
+    const double left_turned = left.angle(duration);
+    const double right_turned = right.angle(duration);
+    addCompensated(moved.x, &true_pose_.x, &pose_compensation_.x);
+    addCompensated(moved.y, &true_pose_.y, &pose_compensation_.y);
+    addCompensated((right_ground * right_turned - left_ground * left_turned) / tread_,
+                   &true_pose_.theta, &pose_compensation_.theta);
+    addCompensated(0.5 * (right_ground * right_turned + left_ground * left_turned), &true_pose_.s,
+                   &pose_compensation_.s);
+    addCompensated(left_turned, &left_angle_, &left_angle_compensation_);
+    addCompensated(right_turned, &right_angle_, &right_angle_compensation_);
     left_velocity_ = left.velocity(duration);
     right_velocity_ = right.velocity(duration);
     t = end;

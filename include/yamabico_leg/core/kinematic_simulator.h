@@ -11,8 +11,9 @@
 //   (motor_time_constant > 0), both in closed form, as are the joint angles.
 // - Ground truth: the true wheel ground speed is wheel_radius * (1 + radius_error) * slip * joint
 //   velocity; the centre moves at v = (vr + vl) / 2 and turns at (vr - vl) / tread. theta and s are
-//   the closed-form integrals; x and y are integrated by adaptive Simpson quadrature on the
-//   closed-form heading (independent of path_integration.cpp), to about 1e-12 m per second.
+//   the closed-form integrals; x and y are integrated by adaptive Gauss-Kronrod (3/7-point)
+//   quadrature on the closed-form heading (independent of path_integration.cpp), to about 1e-12 m
+//   per second.
 // - Encoders: the joint angle, floored to whole ticks when encoder_ticks_per_rev > 0, and the
 //   joint velocity (as a motor driver reports it; where an ideal set-point jumps at the read time,
 //   the velocity reached just before). Radius error and slip never reach them.
