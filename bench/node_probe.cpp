@@ -5,8 +5,10 @@
 //
 //   node_probe latency  NS TRIALS PERIOD   latency of a command text to its STARTED reply and, with
 //                                          the JointTopicDriver, to the first changed set-point
-//   node_probe drive    SECONDS NS...      keep every robot moving for SECONDS (a queue of turns
-//                                          and spins), count leg/status, odom and tf
+//   node_probe drive    SECONDS WINDOWS NS...  keep every robot moving (a queue of turns and
+//                                          spins) for WINDOWS windows of SECONDS back to back;
+//                                          per window: leg/status, odom and tf counted, and each
+//                                          node's ~loop_statistics
 //   node_probe realtime NS SIM_SECONDS     simulated seconds per wall second of one robot
 //   node_probe baseline RATE SECONDS       no ROS: the CPU of one thread that only sleeps to RATE
 //   Hz
@@ -332,7 +334,7 @@ std::string movingSequence(double seconds) {
   return text;
 }
 
-int drive(double seconds, const std::vector<std::string>& namespaces) {
+int drive(double seconds, int windows, const std::vector<std::string>& namespaces) {
   std::vector<std::unique_ptr<Robot>> robots;
   for (const std::string& ns : namespaces) robots.push_back(std::make_unique<Robot>(ns));
   for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -344,49 +346,53 @@ int drive(double seconds, const std::vector<std::string>& namespaces) {
       "/tf", 10000,
       [&](const tf2_msgs::TFMessage::ConstPtr& m) { transforms += m->transforms.size(); },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  for (auto& robot : robots) robot->send(movingSequence(seconds + 5.0));
+  for (auto& robot : robots) robot->send(movingSequence(windows * seconds + 5.0));
   std::this_thread::sleep_for(std::chrono::seconds(2));  // connections settled, all moving
-  for (auto& robot : robots) robot->loopStatistics();    // the window starts now
-  std::vector<uint64_t> status0, odom0;
-  for (auto& robot : robots) {
-    status0.push_back(robot->statuses);
-    odom0.push_back(robot->odometries);
+  // Windows back to back; the caller measures the nodes' CPU over each (it reads the open and
+  // closed lines as they come).
+  for (int window = 0; window < windows; ++window) {
+    for (auto& robot : robots) robot->loopStatistics();  // the window starts now
+    std::vector<uint64_t> status0, odom0;
+    for (auto& robot : robots) {
+      status0.push_back(robot->statuses);
+      odom0.push_back(robot->odometries);
+    }
+    const uint64_t tf0 = transforms;
+    const Clock::time_point start = Clock::now();
+    std::printf("{\"mode\":\"drive_window_open\"}\n");
+    std::fflush(stdout);
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    const double elapsed = secondsBetween(start, Clock::now());
+    std::vector<uint64_t> status1, odom1;
+    for (auto& robot : robots) {
+      status1.push_back(robot->statuses);
+      odom1.push_back(robot->odometries);
+    }
+    const uint64_t tf1 = transforms;
+    std::printf("{\"mode\":\"drive_window_closed\"}\n");
+    std::fflush(stdout);
+    std::string loops = "[";
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const std::string line = robots[i]->loopStatistics();
+      if (line.empty()) return fail("no loop statistics from " + namespaces[i]);
+      loops += (i ? ",\"" : "\"") + line + "\"";
+    }
+    loops += "]";
+    std::vector<double> status_rate, odom_rate, finals;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      status_rate.push_back((status1[i] - status0[i]) / elapsed);
+      odom_rate.push_back((odom1[i] - odom0[i]) / elapsed);
+      double final_replies = 0;
+      for (const TimedReply& r : robots[i]->replies()) final_replies += isFinal(r.reply.kind);
+      finals.push_back(final_replies);
+    }
+    std::printf(
+        "{\"mode\":\"drive\",\"seconds\":%.6f,\"status_rate\":%s,\"odom_rate\":%s,"
+        "\"tf_rate\":%.6f,\"final_replies\":%s,\"loop_statistics\":%s}\n",
+        elapsed, join(status_rate).c_str(), join(odom_rate).c_str(), (tf1 - tf0) / elapsed,
+        join(finals).c_str(), loops.c_str());
+    std::fflush(stdout);
   }
-  const uint64_t tf0 = transforms;
-  const Clock::time_point start = Clock::now();
-  // The caller measures the nodes' CPU over this window: tell it where the window is.
-  std::printf("{\"mode\":\"drive_window_open\"}\n");
-  std::fflush(stdout);
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  const double elapsed = secondsBetween(start, Clock::now());
-  std::vector<uint64_t> status1, odom1;
-  for (auto& robot : robots) {
-    status1.push_back(robot->statuses);
-    odom1.push_back(robot->odometries);
-  }
-  const uint64_t tf1 = transforms;
-  std::printf("{\"mode\":\"drive_window_closed\"}\n");
-  std::fflush(stdout);
-  std::string loops = "[";
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const std::string line = robots[i]->loopStatistics();
-    if (line.empty()) return fail("no loop statistics from " + namespaces[i]);
-    loops += (i ? ",\"" : "\"") + line + "\"";
-  }
-  loops += "]";
-  std::vector<double> status_rate, odom_rate, finals;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    status_rate.push_back((status1[i] - status0[i]) / elapsed);
-    odom_rate.push_back((odom1[i] - odom0[i]) / elapsed);
-    double final_replies = 0;
-    for (const TimedReply& r : robots[i]->replies()) final_replies += isFinal(r.reply.kind);
-    finals.push_back(final_replies);
-  }
-  std::printf(
-      "{\"mode\":\"drive\",\"seconds\":%.6f,\"status_rate\":%s,\"odom_rate\":%s,"
-      "\"tf_rate\":%.6f,\"final_replies\":%s,\"loop_statistics\":%s}\n",
-      elapsed, join(status_rate).c_str(), join(odom_rate).c_str(), (tf1 - tf0) / elapsed,
-      join(finals).c_str(), loops.c_str());
   return 0;
 }
 
@@ -467,8 +473,9 @@ int main(int argc, char** argv) {
   int rc = 1;
   if (mode == "latency" && args.size() == 4) {
     rc = latency(args[1], std::stoi(args[2]), std::stod(args[3]));
-  } else if (mode == "drive" && args.size() >= 3) {
-    rc = drive(std::stod(args[1]), std::vector<std::string>(args.begin() + 2, args.end()));
+  } else if (mode == "drive" && args.size() >= 4) {
+    rc = drive(std::stod(args[1]), std::stoi(args[2]),
+               std::vector<std::string>(args.begin() + 3, args.end()));
   } else if (mode == "realtime" && args.size() == 3) {
     rc = realtime(args[1], std::stod(args[2]));
   } else {

@@ -20,6 +20,7 @@ using SteadyClock = std::chrono::steady_clock;
 // With a driven clock the control thread waits when this many messages are waiting to be
 // published (a few seconds of robot time at 100 Hz): memory stays bounded at any realtime_factor.
 constexpr std::size_t kDrivenPublishBacklog = 1000;
+constexpr double kDrivenSlack = 1e-3;  // wall seconds
 
 double secondsSince(SteadyClock::time_point start) {
   return std::chrono::duration<double>(SteadyClock::now() - start).count();
@@ -434,7 +435,9 @@ bool LegNode::waitForTick(double engine_time) {
         remaining = (stamp(engine_time) - ros::Time::now()).toSec() > 0.0 ? 0.001 : 0.0;
         break;
     }
-    if (remaining <= 0.0) {
+    // A driven clock does not sleep for less than a millisecond of wall time (a wake-up costs
+    // more than that buys): it runs up to 1 ms ahead of its schedule, then waits.
+    if (remaining <= 0.0 || (clock_mode_ == ClockMode::kDriven && remaining < kDrivenSlack)) {
       // Due (or late): still run the requests that are ready, so that a loop with no slack (a
       // driven clock at a large realtime_factor) cannot starve them.
       control_queue_.callAvailable(ros::WallDuration(0.0));
@@ -533,6 +536,8 @@ void LegNode::tick(double t) {
     next_odom_ += 1.0 / options_.odom_rate;
     if (next_odom_ <= t) next_odom_ = t + 1.0 / options_.odom_rate;
   }
+  // The replies and the state of this tick go out now, not after a prediction of many commands.
+  publish_queue_.flush();
   updatePrediction(t);
   if (t + half >= next_path_) {
     const ros::Time when = stamp(t);
