@@ -9,6 +9,9 @@
 //   joint_states_timeout (s, default 0.25): a wheel whose last JointState is older fails the read
 // The joint names are the node's ~left_wheel_joint and ~right_wheel_joint.
 // Without velocities in the JointState, the velocity is the difference of successive positions.
+// The angles read are those of the last JointState carried forward to the read instant at its
+// velocity (from its header stamp, or its arrival when the stamp is zero).
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -76,9 +79,16 @@ class JointTopicDriver : public WheelDriver {
         return false;
       }
     }
+    // A joint state is up to a base period old when the tick reads it: carried forward to now at
+    // its own velocity, so that a late message followed by a fresh one does not make the
+    // odometry jump (a condition would then be found already passed, past its exact instant).
+    const auto carried = [&now, this](const Wheel& wheel) {
+      const double age = std::min(std::max((now - wheel.stamp).toSec(), 0.0), timeout_);
+      return wheel.position + wheel.velocity * age;
+    };
     reading->time = time;
-    reading->left_angle = left_.position;
-    reading->right_angle = right_.position;
+    reading->left_angle = carried(left_);
+    reading->right_angle = carried(right_);
     reading->left_velocity = left_.velocity;
     reading->right_velocity = right_.velocity;
     return true;
