@@ -157,7 +157,12 @@ TEST_F(Sequences, StructuredTurnAndStopWithTags) {
       },
       10.0));
   ASSERT_TRUE(leg.waitForFinal(ids));
-  EXPECT_EQ(order(ids), "ACCEPTED1 ACCEPTED2 STARTED1 TERMINATED1 STARTED2 TERMINATED2 ");
+  // Two messages: the first command may start before the second is accepted (at 10x a period is
+  // 1 ms of wall time), so ACCEPTED2 comes before or after STARTED1; the rest is fixed.
+  const std::string got = order(ids);
+  EXPECT_TRUE(got == "ACCEPTED1 ACCEPTED2 STARTED1 TERMINATED1 STARTED2 TERMINATED2 " ||
+              got == "ACCEPTED1 STARTED1 ACCEPTED2 TERMINATED1 STARTED2 TERMINATED2 ")
+      << got;
   for (const auto& x : leg.repliesAbout(ids[0])) EXPECT_EQ(x.tag, "left-turn");
   for (const auto& x : leg.repliesAbout(ids[1])) EXPECT_EQ(x.tag, "halt");
 
