@@ -13,6 +13,7 @@ plugins through ROS_PACKAGE_PATH); bench/run does that.
 import contextlib
 import io
 import json
+import math
 import os
 import re
 import signal
@@ -20,6 +21,7 @@ import socket
 import statistics
 import subprocess
 import sys
+import threading
 import time
 import xmlrpc.client
 
@@ -43,11 +45,17 @@ def free_port():
         return s.getsockname()[1]
 
 
+def stat_times(path):
+    """(name, utime s, stime s) from a /proc/.../stat file."""
+    with open(path) as f:
+        head, tail = f.read().rsplit(")", 1)
+    fields = tail.split()
+    return head.split("(", 1)[1], int(fields[11]) / CLK_TCK, int(fields[12]) / CLK_TCK
+
+
 def cpu_seconds(pid, part="both"):
     """utime + stime (or part "user" / "system") of the whole process (all its threads), s."""
-    with open("/proc/%d/stat" % pid) as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    user, system = int(fields[11]) / CLK_TCK, int(fields[12]) / CLK_TCK
+    _, user, system = stat_times("/proc/%d/stat" % pid)
     return {"both": user + system, "user": user, "system": system}[part]
 
 
@@ -58,11 +66,8 @@ def cpu_by_thread(pid):
     task_dir = "/proc/%d/task" % pid
     for tid in os.listdir(task_dir):
         try:
-            with open(os.path.join(task_dir, tid, "stat")) as f:
-                head, tail = f.read().rsplit(")", 1)
-            fields = tail.split()
-            name = head.split("(", 1)[1]
-            out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12])) / CLK_TCK
+            name, user, system = stat_times(os.path.join(task_dir, tid, "stat"))
+            out[name] = out.get(name, 0.0) + user + system
         except OSError:  # a thread that just ended
             pass
     return out
@@ -76,8 +81,9 @@ def parse_summary(line, where):
 
 
 def percentile(values, q):
+    """The sample of rank ceil(q * n) (nearest rank)."""
     ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, max(0, int(-(-q * len(ordered) // 1)) - 1))]
+    return ordered[min(len(ordered), max(1, math.ceil(q * len(ordered)))) - 1]
 
 
 def ms(seconds):
@@ -183,16 +189,18 @@ class Bench:
         process = subprocess.Popen([self.probe] + args, env=self.env, stdout=subprocess.PIPE,
                                    stderr=err, text=True)
         result = None
-        deadline = time.time() + timeout
-        with open(os.path.join(self.out, "probe.%s.json" % tag), "w") as raw:
-            for line in process.stdout:
-                raw.write(line)
-                obj = json.loads(line)
-                if on_line:
-                    on_line(obj, process.pid)
-                result = obj
-                if time.time() > deadline:
-                    process.kill()
+        watchdog = threading.Timer(timeout, process.kill)  # also a probe that prints nothing
+        watchdog.start()
+        try:
+            with open(os.path.join(self.out, "probe.%s.json" % tag), "w") as raw:
+                for line in process.stdout:
+                    raw.write(line)
+                    obj = json.loads(line)
+                    if on_line:
+                        on_line(obj, process.pid)
+                    result = obj
+        finally:
+            watchdog.cancel()
         if process.wait() != 0 or result is None:
             raise RuntimeError("node_probe %s failed (see probe.%s.err)" % (" ".join(args), tag))
         return result

@@ -252,7 +252,6 @@ int fail(const std::string& what) {
 int latency(const std::string& ns, int trials, double period) {
   Robot robot(ns);
   std::unique_ptr<LoopbackWheels> wheels;
-  ros::NodeHandle nh;
   std::string driver;
   ros::param::get(ns + "/leg_node/driver", driver);
   const bool hardware = driver == "yamabico_leg/JointTopicDriver";
@@ -423,17 +422,17 @@ int realtime(const std::string& ns, double sim_seconds) {
   });
   const auto last =
       std::find_if(r.rbegin(), r.rend(), [](const TimedReply& x) { return isFinal(x.reply.kind); });
-  int aborted = 0;
+  int others = 0;  // CANCELLED, ABORTED, ERROR, ...
   for (const TimedReply& x : r)
-    aborted += x.reply.kind != yamabico_leg::Reply::ACCEPTED &&
-               x.reply.kind != yamabico_leg::Reply::STARTED &&
-               x.reply.kind != yamabico_leg::Reply::TERMINATED;
+    others += x.reply.kind != yamabico_leg::Reply::ACCEPTED &&
+              x.reply.kind != yamabico_leg::Reply::STARTED &&
+              x.reply.kind != yamabico_leg::Reply::TERMINATED;
   const double sim = (last->reply.header.stamp - first->reply.header.stamp).toSec();
   const double wall = secondsBetween(first->arrival, last->arrival);
   std::printf(
       "{\"mode\":\"realtime\",\"commands\":%d,\"sim_seconds\":%.6f,\"wall_seconds\":%.6f,"
       "\"other_replies\":%d}\n",
-      commands, sim, wall, aborted);
+      commands, sim, wall, others);
   return 0;
 }
 

@@ -306,6 +306,10 @@ bool LegNode::start(std::string* error) {
   if (ros::Time::isSimTime()) {
     if (options_.drive_clock) {
       clock_mode_ = ClockMode::kDriven;
+      // A driven clock whose period is far shorter than a millisecond of wall time does not
+      // sleep for less than that (a wake-up costs more than it buys): it runs up to 1 ms ahead of
+      // its schedule, then waits. Slower clocks keep their exact schedule.
+      batch_driven_ticks_ = period_ / options_.realtime_factor < 0.1 * kDrivenSlack;
       ros::WallTime now = ros::WallTime::now();
       ros_origin_ = ros::Time(now.sec, now.nsec);
       clock_publisher_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -435,12 +439,7 @@ bool LegNode::waitForTick(double engine_time) {
         remaining = (stamp(engine_time) - ros::Time::now()).toSec() > 0.0 ? 0.001 : 0.0;
         break;
     }
-    // A driven clock whose period is far shorter than a millisecond of wall time does not sleep
-    // for less than that (a wake-up costs more than it buys): it runs up to 1 ms ahead of its
-    // schedule, then waits. Slower clocks keep their exact schedule.
-    const bool batched = clock_mode_ == ClockMode::kDriven &&
-                         period_ / options_.realtime_factor < 0.1 * kDrivenSlack;
-    if (remaining <= 0.0 || (batched && remaining < kDrivenSlack)) {
+    if (remaining <= 0.0 || (batch_driven_ticks_ && remaining < kDrivenSlack)) {
       // Due (or late): still run the requests that are ready, so that a loop with no slack (a
       // driven clock at a large realtime_factor) cannot starve them.
       control_queue_.callAvailable(ros::WallDuration(0.0));

@@ -197,6 +197,7 @@ class LegNode {
 
   // Time.
   ClockMode clock_mode_ = ClockMode::kWall;
+  bool batch_driven_ticks_ = false;                    // driven clock: see start()
   ros::Time ros_origin_;                               // ROS time of engine time 0
   std::chrono::steady_clock::time_point wall_origin_;  // steady time of engine time 0
   double period_ = 0.01;
