@@ -33,7 +33,7 @@ catkin_package(
 # ---------------------------------------------------------------------------------------------
 # Core: ROS-free (the standard library and Eigen only).
 add_library(yamabico_leg_core
-  src/core/leg_status.cpp
+  src/core/leg_variables.cpp
   src/core/leg_parameters.cpp
   src/core/motion_command.cpp
   src/core/command_parser.cpp
@@ -105,7 +105,7 @@ install(PROGRAMS scripts/demo_brain.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINAT
 # Tests.
 if(CATKIN_ENABLE_TESTING)
   set(YAMABICO_CORE_TESTS
-    test_leg_status
+    test_leg_variables
     test_command_parser
     test_path_integration
     test_odometry

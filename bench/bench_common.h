@@ -12,7 +12,7 @@
 #include "yamabico_leg/core/ideal_encoders.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/leg_engine.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 namespace bench {
@@ -22,9 +22,9 @@ using LoopbackDriver = core::IdealEncoders;
 
 // A decorator that forwards to another driver and records every reading and every written
 // command (the encoder stream and the set-points of each period).
-class RecordingDriver : public core::WheelDriver {
+class RecordingDriver : public core::WheelInterface {
  public:
-  explicit RecordingDriver(core::WheelDriver* inner) : inner_(inner) {}
+  explicit RecordingDriver(core::WheelInterface* inner) : inner_(inner) {}
   bool read(double time, core::WheelReading* reading, std::string* error) override {
     const bool ok = inner_->read(time, reading, error);
     if (ok) readings.push_back(*reading);
@@ -39,7 +39,7 @@ class RecordingDriver : public core::WheelDriver {
   std::vector<core::WheelCommand> commands;  // commands[i] was written after readings[i]
 
  private:
-  core::WheelDriver* inner_;
+  core::WheelInterface* inner_;
 };
 
 // A driver call, in order: the encoder read at `time`, or a written command.
@@ -51,9 +51,9 @@ struct DriverOp {
 
 // Records the sequence of driver calls (reads and writes) while forwarding them, so a run can be
 // replayed into a fresh simulator (truthAt below).
-class OpRecorder : public core::WheelDriver {
+class OpRecorder : public core::WheelInterface {
  public:
-  explicit OpRecorder(core::WheelDriver* inner) : inner_(inner) {}
+  explicit OpRecorder(core::WheelInterface* inner) : inner_(inner) {}
   bool read(double time, core::WheelReading* reading, std::string* error) override {
     ops.push_back(DriverOp{true, time, {}});
     return inner_->read(time, reading, error);
@@ -65,7 +65,7 @@ class OpRecorder : public core::WheelDriver {
   std::vector<DriverOp> ops;
 
  private:
-  core::WheelDriver* inner_;
+  core::WheelInterface* inner_;
 };
 
 // Ground truth at the given instants (ascending) of a recorded run: replays the recorded driver

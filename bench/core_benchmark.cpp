@@ -28,7 +28,7 @@ namespace {
 
 constexpr double kRate = 100.0;
 
-std::unique_ptr<core::WheelDriver> makeDriver(bool simulator) {
+std::unique_ptr<core::WheelInterface> makeDriver(bool simulator) {
   const core::LegParameters p;
   if (simulator) return std::make_unique<core::KinematicSimulator>(p.tread, p.wheel_radius);
   return std::make_unique<LoopbackDriver>();
@@ -46,7 +46,7 @@ struct Rig {
     benchmark::DoNotOptimize(engine->takeReplies());
     benchmark::DoNotOptimize(engine->takePathSamples());
   }
-  std::unique_ptr<core::WheelDriver> driver;
+  std::unique_ptr<core::WheelInterface> driver;
   std::unique_ptr<core::LegEngine> engine;
   long long k = 0;
 };

@@ -123,7 +123,7 @@ Result run(double rate, double lag) {
     if (r.kind == core::Reply::Kind::kTerminated) ++result.terminated;
   }
   const core::PathState& truth = sim.truePose();
-  const core::LegStatus& st = engine.status();
+  const core::LegVariables& st = engine.status();
   result.status_position = std::hypot(st.xx - truth.x, st.yy - truth.y);
   result.status_heading = std::abs(st.dd - truth.theta);
 

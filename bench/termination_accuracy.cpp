@@ -53,7 +53,7 @@ double valueOf(NaiveController::Command::Quantity q, const core::PathState& p) {
   }
 }
 
-double statusValue(NaiveController::Command::Quantity q, const core::LegStatus& s) {
+double statusValue(NaiveController::Command::Quantity q, const core::LegVariables& s) {
   switch (q) {
     case NaiveController::Command::Quantity::kSSO:
       return s.sso;

@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   const double rate = 100.0;
   core::LegParameters p;
   p.control_rate = rate;
-  std::unique_ptr<core::WheelDriver> driver;
+  std::unique_ptr<core::WheelInterface> driver;
   if (driver_name == "sim") {
     driver = std::make_unique<core::KinematicSimulator>(p.tread, p.wheel_radius);
   } else {
@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     engine.takeReplies();
     engine.takePathSamples();
   }
-  const core::LegStatus& s = engine.status();
+  const core::LegVariables& s = engine.status();
   if (s.command_id == 0) {
     std::fprintf(stderr, "the scenario ran out of commands: N too large\n");
     return 1;

@@ -121,7 +121,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   LegEngine engine(p, &driver);
 
   auto execute = [&](const std::string& text) {
-    const LegStatus before = engine.status();
+    const LegVariables before = engine.status();
     const bool busy = engine.busy();
     const ExecuteResult result = engine.execute(text);
     checker.afterExecute(result, engine.takeReplies(), engine, before, busy, nullptr);

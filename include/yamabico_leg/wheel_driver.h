@@ -12,11 +12,11 @@
 #include <ros/time.h>
 
 #include "yamabico_leg/core/leg_parameters.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 
-class WheelDriver : public core::WheelDriver {
+class WheelDriver : public core::WheelInterface {
  public:
   ~WheelDriver() override = default;
 

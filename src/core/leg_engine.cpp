@@ -104,7 +104,7 @@ struct LegEngine::State {
   Latch tick_latch;
   IntervalSignal tick_ssi;
   IntervalSignal tick_ddi;
-  LegStatus status;
+  LegVariables status;
   std::vector<WheelSegment> written;  // joint-unit profile written for the current period
   std::vector<Deferred> deferred;
   std::vector<Pending> pending;
@@ -129,8 +129,8 @@ using State = LegEngine::State;
 
 namespace {
 
-LegStatus statusAt(const State& s, const PathState& pose, double vr, double vl) {
-  LegStatus st;
+LegVariables statusAt(const State& s, const PathState& pose, double vr, double vl) {
+  LegVariables st;
   st.xx = pose.x;
   st.yy = pose.y;
   st.dd = pose.theta;
@@ -148,7 +148,7 @@ LegStatus statusAt(const State& s, const PathState& pose, double vr, double vl) 
   return st;
 }
 
-LegStatus cursorStatus(const State& s) {
+LegVariables cursorStatus(const State& s) {
   return statusAt(s, s.cursor, s.profiler.right(), s.profiler.left());
 }
 
@@ -220,7 +220,7 @@ bool conditionQuadratic(const State& s, const TerminatingCondition& c, Quadratic
 double conditionValue(const State& s, const TerminatingCondition& c) {
   Quadratic q;
   if (conditionQuadratic(s, c, &q)) return q.c;
-  const LegStatus st = cursorStatus(s);
+  const LegVariables st = cursorStatus(s);
   return st.value(c.variable);
 }
 
@@ -702,7 +702,7 @@ void applyDeferred(State& s) {
 
 // ------------------------------------------------------------------------------------------------
 
-LegEngine::LegEngine(const LegParameters& parameters, WheelDriver* driver) : driver_(driver) {
+LegEngine::LegEngine(const LegParameters& parameters, WheelInterface* driver) : driver_(driver) {
   const std::string problem = parameters.validate();
   if (!problem.empty()) throw std::invalid_argument("yamabico_leg parameters: " + problem);
   if (driver == nullptr) throw std::invalid_argument("yamabico_leg: no wheel driver");
@@ -712,7 +712,7 @@ LegEngine::LegEngine(const LegParameters& parameters, WheelDriver* driver) : dri
 
 LegEngine::~LegEngine() = default;
 
-const LegStatus& LegEngine::status() const { return state_->status; }
+const LegVariables& LegEngine::status() const { return state_->status; }
 double LegEngine::time() const { return state_->time; }
 const LegParameters& LegEngine::parameters() const { return state_->parameters; }
 
@@ -838,7 +838,7 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
       // A coordinate correction, not motion (SPEC 2): the latched reference moves with the value
       // so the offset does not jump; so do the interval references and planned event statuses.
       const double delta = command.value - s.status.value(command.variable);
-      auto shift = [&](LegStatus& st) {
+      auto shift = [&](LegVariables& st) {
         switch (command.variable) {
           case Variable::kXX:
             st.xx += delta;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "yamabico_leg/core/leg_status.h"  // formatNumber
+#include "yamabico_leg/core/leg_variables.h"  // formatNumber
 
 namespace yamabico_leg {
 namespace core {

@@ -569,7 +569,7 @@ void LegNode::publishStatus(double /*t*/) {
 }
 
 void LegNode::publishOdometry(double /*t*/) {
-  const core::LegStatus& status = engine_->status();
+  const core::LegVariables& status = engine_->status();
   const ros::Time when = stamp(engine_->time());
   nav_msgs::Odometry odom =
       toOdometry(status, options_.leg.tread, when, options_.odom_frame, options_.base_frame,

@@ -79,7 +79,7 @@ class PublishQueue {
 
 // Forwards to the plugin and keeps what the engine read and wrote (for joint_states and for
 // logging driver faults). Used by the control thread only.
-class DriverTap : public core::WheelDriver {
+class DriverTap : public core::WheelInterface {
  public:
   explicit DriverTap(WheelDriver* driver) : driver_(driver) {}
   bool read(double time, core::WheelReading* reading, std::string* error) override;

@@ -21,7 +21,8 @@ void fillDiagonal(const CovarianceDiagonal& diagonal, boost::array<double, 36>* 
 
 }  // namespace
 
-LegStatus toRos(const core::LegStatus& status, const ros::Time& stamp, const std::string& frame) {
+LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp,
+                const std::string& frame) {
   LegStatus msg;
   msg.header.stamp = stamp;
   msg.header.frame_id = frame;
@@ -42,8 +43,8 @@ LegStatus toRos(const core::LegStatus& status, const ros::Time& stamp, const std
   return msg;
 }
 
-core::LegStatus fromRos(const LegStatus& msg) {
-  core::LegStatus status;
+core::LegVariables fromRos(const LegStatus& msg) {
+  core::LegVariables status;
   status.xx = msg.xx;
   status.yy = msg.yy;
   status.dd = msg.dd;
@@ -193,8 +194,9 @@ MotionCommand toRos(const core::MotionCommand& command) {
   return msg;
 }
 
-nav_msgs::Odometry toOdometry(const core::LegStatus& status, double tread, const ros::Time& stamp,
-                              const std::string& odom_frame, const std::string& base_frame,
+nav_msgs::Odometry toOdometry(const core::LegVariables& status, double tread,
+                              const ros::Time& stamp, const std::string& odom_frame,
+                              const std::string& base_frame,
                               const CovarianceDiagonal& pose_covariance,
                               const CovarianceDiagonal& twist_covariance) {
   nav_msgs::Odometry msg;
@@ -211,8 +213,8 @@ nav_msgs::Odometry toOdometry(const core::LegStatus& status, double tread, const
   return msg;
 }
 
-geometry_msgs::TransformStamped toTransform(const core::LegStatus& status, const ros::Time& stamp,
-                                            const std::string& odom_frame,
+geometry_msgs::TransformStamped toTransform(const core::LegVariables& status,
+                                            const ros::Time& stamp, const std::string& odom_frame,
                                             const std::string& base_frame) {
   geometry_msgs::TransformStamped msg;
   msg.header.stamp = stamp;

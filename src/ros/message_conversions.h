@@ -15,17 +15,17 @@
 #include "yamabico_leg/Reply.h"
 #include "yamabico_leg/TerminatingCondition.h"
 #include "yamabico_leg/core/leg_engine.h"
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 #include "yamabico_leg/core/reply.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 
 // Leg status and replies. `frame` is the odom frame the status is expressed in.
-LegStatus toRos(const core::LegStatus& status, const ros::Time& stamp, const std::string& frame);
+LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp, const std::string& frame);
 Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame);
-core::LegStatus fromRos(const LegStatus& status);
+core::LegVariables fromRos(const LegStatus& status);
 
 // Structured motion commands. fromRos is false with `error` on an unknown operation, condition
 // kind or variable name; values are checked later by the engine.
@@ -40,12 +40,13 @@ using CovarianceDiagonal = std::array<double, 6>;
 
 // nav_msgs/Odometry of the leg status: pose XX YY DD (the quaternion of the wrapped angle), twist
 // in the base frame (v = (VR + VL) / 2, omega = (VR - VL) / tread).
-nav_msgs::Odometry toOdometry(const core::LegStatus& status, double tread, const ros::Time& stamp,
-                              const std::string& odom_frame, const std::string& base_frame,
+nav_msgs::Odometry toOdometry(const core::LegVariables& status, double tread,
+                              const ros::Time& stamp, const std::string& odom_frame,
+                              const std::string& base_frame,
                               const CovarianceDiagonal& pose_covariance,
                               const CovarianceDiagonal& twist_covariance);
-geometry_msgs::TransformStamped toTransform(const core::LegStatus& status, const ros::Time& stamp,
-                                            const std::string& odom_frame,
+geometry_msgs::TransformStamped toTransform(const core::LegVariables& status,
+                                            const ros::Time& stamp, const std::string& odom_frame,
                                             const std::string& base_frame);
 // Wheel angles (rad) and velocities (rad/s) as reported by the driver.
 sensor_msgs::JointState toJointState(const core::WheelReading& reading, const ros::Time& stamp,

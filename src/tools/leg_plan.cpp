@@ -59,7 +59,7 @@ struct Failure {
   std::string message;
 };
 
-Json statusJson(const core::LegStatus& s) {
+Json statusJson(const core::LegVariables& s) {
   Json j;
   j["xx"] = s.xx;
   j["yy"] = s.yy;
@@ -183,7 +183,7 @@ void writeCsv(std::ofstream& csv, const std::string& path,
   if (!csv) throw Failure{kExitInternal, "--csv " + path + ": write failed"};
 }
 
-core::PathSample sampleFromStatus(double time, const core::LegStatus& s) {
+core::PathSample sampleFromStatus(double time, const core::LegVariables& s) {
   core::PathSample sample;
   sample.time = time;
   sample.x = s.xx;

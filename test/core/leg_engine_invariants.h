@@ -81,7 +81,7 @@ inline std::string num(double v) {
   return buffer;
 }
 
-inline std::string statusText(const LegStatus& s) {
+inline std::string statusText(const LegVariables& s) {
   std::ostringstream os;
   os << "{XX " << num(s.xx) << " YY " << num(s.yy) << " DD " << num(s.dd) << " SS " << num(s.ss)
      << " XXO " << num(s.xxo) << " YYO " << num(s.yyo) << " DDO " << num(s.ddo) << " SSO "
@@ -100,7 +100,7 @@ inline std::string replyText(const Reply& r) {
 }
 
 // A leg status variable by its canonical name (Table 1), read from the struct's fields.
-inline std::optional<double> field(const LegStatus& s, const std::string& name) {
+inline std::optional<double> field(const LegVariables& s, const std::string& name) {
   if (name == "XX") return s.xx;
   if (name == "YY") return s.yy;
   if (name == "DD") return s.dd;
@@ -118,12 +118,12 @@ inline bool isAbsolute(const std::string& name) {
   return name == "XX" || name == "YY" || name == "DD" || name == "SS";
 }
 
-inline bool statusFinite(const LegStatus& s) {
+inline bool statusFinite(const LegVariables& s) {
   return finite(s.xx) && finite(s.yy) && finite(s.dd) && finite(s.ss) && finite(s.xxo) &&
          finite(s.yyo) && finite(s.ddo) && finite(s.sso) && finite(s.vr) && finite(s.vl);
 }
 
-inline bool statusHasNaN(const LegStatus& s) {
+inline bool statusHasNaN(const LegVariables& s) {
   return std::isnan(s.xx) || std::isnan(s.yy) || std::isnan(s.dd) || std::isnan(s.ss) ||
          std::isnan(s.xxo) || std::isnan(s.yyo) || std::isnan(s.ddo) || std::isnan(s.sso) ||
          std::isnan(s.vr) || std::isnan(s.vl);
@@ -131,7 +131,7 @@ inline bool statusHasNaN(const LegStatus& s) {
 
 inline bool sameDouble(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
-inline bool sameStatus(const LegStatus& a, const LegStatus& b) {
+inline bool sameStatus(const LegVariables& a, const LegVariables& b) {
   return sameDouble(a.xx, b.xx) && sameDouble(a.yy, b.yy) && sameDouble(a.dd, b.dd) &&
          sameDouble(a.ss, b.ss) && sameDouble(a.xxo, b.xxo) && sameDouble(a.yyo, b.yyo) &&
          sameDouble(a.ddo, b.ddo) && sameDouble(a.sso, b.sso) && sameDouble(a.vr, b.vr) &&
@@ -192,7 +192,7 @@ inline std::optional<MotionSpec> parseDescription(const std::string& text) {
     } else {
       c.kind = name == "speed" ? ConditionSpec::kSpeed : ConditionSpec::kVariable;
       if (c.kind == ConditionSpec::kVariable) {
-        LegStatus probe;
+        LegVariables probe;
         if (!field(probe, name)) return std::nullopt;
         c.variable = name;
       }
@@ -272,7 +272,7 @@ inline void targets(const MotionSpec& m, const LegParameters& p, double* rts, do
 
 // The value a condition looks at (SPEC 4.4: `speed` is the centre speed, the right wheel's for
 // spin).
-inline double conditionValue(const ConditionSpec& c, const MotionSpec& m, const LegStatus& s) {
+inline double conditionValue(const ConditionSpec& c, const MotionSpec& m, const LegVariables& s) {
   if (c.kind == ConditionSpec::kSpeed) return m.operation == "spin" ? s.vr : 0.5 * (s.vr + s.vl);
   return *field(s, c.variable);
 }
@@ -294,9 +294,9 @@ struct TextExpectation {
 
 class Checker;
 
-// The simulator behind the WheelDriver interface, telling the checker every write; can fail the
+// The simulator behind the WheelInterface interface, telling the checker every write; can fail the
 // next write (the engine must then abort).
-class CheckingDriver : public WheelDriver {
+class CheckingDriver : public WheelInterface {
  public:
   CheckingDriver(KinematicSimulator* sim, Checker* checker) : sim_(sim), checker_(checker) {}
   bool read(double time, WheelReading* reading, std::string* error) override {
@@ -448,7 +448,7 @@ class Checker {
 
   // --- execute ---------------------------------------------------------------------------------
   void afterExecute(const ExecuteResult& result, const std::vector<Reply>& replies,
-                    const LegEngine& engine, const LegStatus& before, bool busy_before,
+                    const LegEngine& engine, const LegVariables& before, bool busy_before,
                     const TextExpectation* expect) {
     now_ = engine.time();
     in_execute_ = true;
@@ -550,7 +550,7 @@ class Checker {
     abort_in_call_ = false;
     for (const Reply& r : replies) processReply(r);
     if (aborted_here) abortDone(engine);
-    const LegStatus& st = engine.status();
+    const LegVariables& st = engine.status();
     checkStatus(st, "tick status");
     if (!expected_deferred_.empty()) {
       fail("queue-commands", std::to_string(expected_deferred_.size()) +
@@ -688,7 +688,7 @@ class Checker {
     bool started = false;
     bool final = false;
     double start_time = 0.0;
-    LegStatus start_status;
+    LegVariables start_status;
     std::set<std::string> updated;  // absolute variables updated while it was not final
     std::optional<double> must_terminate_at;
   };
@@ -726,7 +726,7 @@ class Checker {
 
   // SPEC 2: the offsets are against the references latched at the start of the most recent
   // command (as the STARTED replies tell) that affects them; update moves both.
-  void checkOffsets(const LegStatus& s, const std::string& what) {
+  void checkOffsets(const LegVariables& s, const std::string& what) {
     const double parts[4][3] = {{s.xxo, s.xx, latch_[0]},
                                 {s.yyo, s.yy, latch_[1]},
                                 {s.ddo, s.dd, latch_[2]},
@@ -745,7 +745,7 @@ class Checker {
     }
   }
 
-  void checkStatus(const LegStatus& s, const char* what) {
+  void checkStatus(const LegVariables& s, const char* what) {
     if (statusFinite(s)) checkOffsets(s, what);
     if (statusHasNaN(s)) {
       fail("nan", std::string(what) + " has NaN: " + statusText(s));
@@ -784,7 +784,7 @@ class Checker {
 
   // The executing command at a tick: none of its conditions has been passed (it would have
   // ended), and at steady speed its wheels run at its targets.
-  void checkRunning(const LegStatus& st) {
+  void checkRunning(const LegVariables& st) {
     const uint32_t id = st.command_id;
     if (id == 0) {
       if (st.cns && (std::abs(st.vr) > kSpeedTolerance || std::abs(st.vl) > kSpeedTolerance)) {
@@ -1286,7 +1286,7 @@ class Checker {
   }
 
   // At a tick, with everything up to it released: no interval crossing is left unsignalled.
-  void checkSignalsNotMissed(const LegStatus& st) {
+  void checkSignalsNotMissed(const LegVariables& st) {
     for (int pass = 0; pass < 2; ++pass) {
       const Interval& iv = pass == 0 ? ssi_ : ddi_;
       if (!iv.active) continue;
@@ -1318,7 +1318,7 @@ class Checker {
   bool abort_in_call_ = false;
   bool aborted_ever_ = false;
   bool any_update_ = false;
-  LegStatus update_prev_;
+  LegVariables update_prev_;
   Interval ssi_, ddi_;
   std::deque<Deferred> expected_deferred_;
   std::vector<uint32_t> cancel_checks_;

@@ -156,12 +156,12 @@ class LegEngineTest : public ::testing::Test {
   }
 
   // The tick status at (the tick nearest to) time t.
-  LegStatus statusAtTick(double t) const {
+  LegVariables statusAtTick(double t) const {
     for (const auto& [time, status] : ticks_) {
       if (std::abs(time - t) < 1e-9) return status;
     }
     ADD_FAILURE() << "no tick at t = " << t;
-    return LegStatus{};
+    return LegVariables{};
   }
 
   LegParameters params_;
@@ -171,7 +171,7 @@ class LegEngineTest : public ::testing::Test {
   long next_tick_ = 0;
   bool idle_ = false;
   std::vector<Reply> replies_;
-  std::vector<std::pair<double, LegStatus>> ticks_;
+  std::vector<std::pair<double, LegVariables>> ticks_;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -575,7 +575,7 @@ TEST_F(LegEngineTest, SynchronizedTransientWheelsArriveTogether) {
   build();
   exec("turn with 0.5 in 0.3 until VL = 0.192");
   runUntilIdle(10.0);
-  const LegStatus mid = statusAtTick(0.4);
+  const LegVariables mid = statusAtTick(0.4);
   EXPECT_NEAR(mid.vr, 0.2, kExact);
   EXPECT_NEAR(mid.vl, 0.192 / 0.816 * 0.4, kExact);
   EXPECT_FALSE(mid.cns);
@@ -591,10 +591,10 @@ TEST_F(LegEngineTest, IndependentTransientWheelsArriveApart) {
   build();
   exec("turn with 0.5 in 0.3 until VL = 0.192\nturn with 0.5 in 0.3 until CNS");
   runUntilIdle(10.0);
-  const LegStatus early = statusAtTick(0.2);
+  const LegVariables early = statusAtTick(0.2);
   EXPECT_NEAR(early.vr, 0.1, kExact);
   EXPECT_NEAR(early.vl, 0.1, kExact);
-  const LegStatus late = statusAtTick(0.6);
+  const LegVariables late = statusAtTick(0.6);
   EXPECT_NEAR(late.vr, 0.3, kExact);
   EXPECT_NEAR(late.vl, 0.192, kExact);
   EXPECT_FALSE(late.cns);
@@ -866,7 +866,7 @@ TEST_F(LegEngineTest, TextWithSyntaxErrorInThirdLineRunsNothing) {
   EXPECT_EQ(all(Kind::kError).size(), 1u);
   tickTo(2.0);
   EXPECT_TRUE(all(Kind::kStarted).empty());
-  const LegStatus& st = engine_->status();
+  const LegVariables& st = engine_->status();
   EXPECT_EQ(st.command_id, 0u);
   EXPECT_EQ(st.ss, 0.0);
   EXPECT_EQ(st.dd, 0.0);
@@ -983,8 +983,9 @@ TEST_F(LegEngineTest, PredictedPathFromMidTurnEndsWhereTheRobotStops) {
   LegParameters p;
   KinematicSimulator simulator(p.tread, p.wheel_radius);
   LegEngine engine(p, &simulator);
-  ASSERT_TRUE(engine.execute("turn with 0.5 in 0.3 until DDO = 90 deg; turn with -0.8 in 0.4 "
-                             "until DDO = -45 deg; gostraight in 0 until speed = 0")
+  ASSERT_TRUE(engine
+                  .execute("turn with 0.5 in 0.3 until DDO = 90 deg; turn with -0.8 in 0.4 "
+                           "until DDO = -45 deg; gostraight in 0 until speed = 0")
                   .success);
   long k = 0;
   for (; k <= 150; ++k) engine.tick(k * 0.01);  // 1.5 s: in the first turn's steady part

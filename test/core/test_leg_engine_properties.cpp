@@ -534,7 +534,7 @@ Outcome run(const Scenario& sc, bool verbose) {
     for (const Reply& r : replies) std::cout << "    " << invariants::replyText(r) << "\n";
   };
   auto execute = [&](const std::string& text, const TextExpectation* expect) {
-    const LegStatus before = engine.status();
+    const LegVariables before = engine.status();
     const bool busy = engine.busy();
     const ExecuteResult result = engine.execute(text);
     const std::vector<Reply> replies = engine.takeReplies();

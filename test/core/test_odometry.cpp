@@ -88,7 +88,7 @@ PathState reference(const PiecewiseLinear& right, const PiecewiseLinear& left, d
 }
 
 // Forwards to a simulator and records every successful reading (what the engine was told).
-class RecordingDriver : public WheelDriver {
+class RecordingDriver : public WheelInterface {
  public:
   explicit RecordingDriver(KinematicSimulator* sim) : sim_(sim) {}
   bool read(double time, WheelReading* reading, std::string* error) override {
@@ -120,7 +120,7 @@ class OdometryTest : public ::testing::Test {
   }
 
   // Runs an engine on `driver` at 100 Hz to `end`, recording the status after each tick.
-  void runEngine(WheelDriver* driver, const std::string& text, double end,
+  void runEngine(WheelInterface* driver, const std::string& text, double end,
                  const LegParameters& params = LegParameters()) {
     engine_ = std::make_unique<LegEngine>(params, driver);
     ASSERT_TRUE(engine_->execute(text).success);
@@ -134,7 +134,7 @@ class OdometryTest : public ::testing::Test {
     }
   }
 
-  const LegStatus& statusAt(double t) const {
+  const LegVariables& statusAt(double t) const {
     for (std::size_t i = 0; i < times_.size(); ++i) {
       if (std::abs(times_[i] - t) < 1e-9) return statuses_[i];
     }
@@ -143,7 +143,7 @@ class OdometryTest : public ::testing::Test {
   }
 
   std::unique_ptr<LegEngine> engine_;
-  std::vector<LegStatus> statuses_;
+  std::vector<LegVariables> statuses_;
   std::vector<double> times_;
 };
 
@@ -191,7 +191,7 @@ TEST_F(OdometryTest, EngineSynchronizedTurnTransientEqualsSimpson) {
   const PiecewiseLinear left{{0.0, 0.816}, {0.0, 0.192}};
   for (double t : {0.5, 0.81, 0.82, 2.0}) {
     const PathState expected = reference(right, left, t);
-    const LegStatus& st = statusAt(t);
+    const LegVariables& st = statusAt(t);
     EXPECT_NEAR(st.xx, expected.x, kExact) << "t = " << t;
     EXPECT_NEAR(st.yy, expected.y, kExact) << "t = " << t;
     EXPECT_NEAR(st.dd, expected.theta, kExact) << "t = " << t;
@@ -213,7 +213,7 @@ TEST_F(OdometryTest, EngineIndependentTurnTransientEqualsSimpson) {
   const PiecewiseLinear left{{0.0, 0.384}, {0.0, 0.192}};
   for (double t : {0.3, 0.6, 0.82, 2.0}) {
     const PathState expected = reference(right, left, t);
-    const LegStatus& st = statusAt(t);
+    const LegVariables& st = statusAt(t);
     EXPECT_NEAR(st.xx, expected.x, kExact) << "t = " << t;
     EXPECT_NEAR(st.yy, expected.y, kExact) << "t = " << t;
     EXPECT_NEAR(st.dd, expected.theta, kExact) << "t = " << t;
@@ -303,7 +303,7 @@ TEST_F(OdometryTest, RightRadiusErrorDriftsByHandPredictedArc) {
   options.right_radius_error = 0.01;
   KinematicSimulator sim(kTread, kR, options);
   runEngine(&sim, "gostraight in 0.3", 3.0);
-  const LegStatus& st = statuses_.back();
+  const LegVariables& st = statuses_.back();
   const double s_odo = 0.81;
   EXPECT_NEAR(st.ss, s_odo, kExact);
   EXPECT_NEAR(st.dd, 0.0, kExact);
@@ -330,7 +330,7 @@ TEST_F(OdometryTest, LeftRadiusErrorMakesSpinWanderByHandPredictedCircle) {
   options.left_radius_error = -0.02;
   KinematicSimulator sim(kTread, kR, options);
   runEngine(&sim, "spin in 0.2", 2.0);
-  const LegStatus& st = statuses_.back();
+  const LegVariables& st = statuses_.back();
   EXPECT_NEAR(st.dd, 2.0, kExact);
   EXPECT_NEAR(st.ss, 0.0, kExact);
   EXPECT_NEAR(st.xx, 0.0, kExact);

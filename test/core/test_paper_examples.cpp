@@ -107,7 +107,7 @@ class PaperExamplesTest : public ::testing::TestWithParam<double> {
     EXPECT_NEAR(r.status.ss, p.s, kValueTolerance);
   }
 
-  LegStatus final_status_;
+  LegVariables final_status_;
   PathState true_pose_;
 };
 

@@ -171,13 +171,13 @@ TEST(Conversions, ReplyAndStatus) {
   EXPECT_EQ(msg.status.dd, 7.0);
   EXPECT_FALSE(msg.status.str);
   EXPECT_EQ(msg.status.queued, 2u);
-  const core::LegStatus back = fromRos(msg.status);
+  const core::LegVariables back = fromRos(msg.status);
   EXPECT_EQ(back.vr, 0.2);
   EXPECT_EQ(back.command_id, 4u);
 }
 
 TEST(Conversions, OdometryWrapsTheAngleAndGivesTheTwist) {
-  core::LegStatus status;
+  core::LegVariables status;
   status.xx = 1.0;
   status.yy = -2.0;
   status.dd = 4.0 * M_PI + 0.3;  // two turns and a bit: DD is continuous, the quaternion is not

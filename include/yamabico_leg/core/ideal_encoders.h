@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <string>
 
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 namespace core {
 
-class IdealEncoders : public WheelDriver {
+class IdealEncoders : public WheelInterface {
  public:
   IdealEncoders(double time = 0.0, double left_velocity = 0.0, double right_velocity = 0.0)
       : time_(time), left_velocity_(left_velocity), right_velocity_(right_velocity) {}

@@ -1,4 +1,4 @@
-// A simulated differential-drive base behind the WheelDriver interface (SPEC 6), like
+// A simulated differential-drive base behind the WheelInterface interface (SPEC 6), like
 // ros_control's diffbot. Ideal by default: each wheel follows the commanded profile exactly and
 // the encoders are exact. The options model a real base.
 //
@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "yamabico_leg/core/path_integration.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -46,7 +46,7 @@ struct SimulatorOptions {
   std::string validate() const;
 };
 
-class KinematicSimulator : public WheelDriver {
+class KinematicSimulator : public WheelInterface {
  public:
   // `tread` and `wheel_radius` are the nominal geometry the leg believes in. Throws
   // std::invalid_argument when tread or wheel_radius is not finite and > 0, or with the message of

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "yamabico_leg/core/leg_parameters.h"
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 #include "yamabico_leg/core/reply.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -22,9 +22,9 @@ namespace core {
 // What leg/execute returns (SPEC 5).
 struct ExecuteResult {
   bool success = false;
-  std::string message;            // the error when !success
-  std::vector<uint32_t> ids;      // ids of the queued motion commands, in order
-  std::vector<double> values;     // values of the `get`s, in order
+  std::string message;         // the error when !success
+  std::vector<uint32_t> ids;   // ids of the queued motion commands, in order
+  std::vector<double> values;  // values of the `get`s, in order
 };
 
 // A point of a travelled or predicted path.
@@ -44,7 +44,7 @@ class LegEngine {
  public:
   // `driver` is not owned and must outlive the engine. Throws std::invalid_argument on bad
   // parameters.
-  LegEngine(const LegParameters& parameters, WheelDriver* driver);
+  LegEngine(const LegParameters& parameters, WheelInterface* driver);
   ~LegEngine();
   LegEngine(const LegEngine&) = delete;
   LegEngine& operator=(const LegEngine&) = delete;
@@ -70,7 +70,7 @@ class LegEngine {
   std::vector<Reply> takeReplies();
 
   // The leg status at the last tick (with `update`s applied since).
-  const LegStatus& status() const;
+  const LegVariables& status() const;
   double time() const;
   const LegParameters& parameters() const;
   // True while a motion command executes or waits, or replies of planned events are pending.
@@ -90,7 +90,7 @@ class LegEngine {
 
  private:
   std::unique_ptr<State> state_;
-  WheelDriver* driver_;
+  WheelInterface* driver_;
 };
 
 }  // namespace core

@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -66,9 +66,9 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command);
 struct ControlCommand {
   enum class Kind { kGet, kUpdate, kSet, kReset, kTerminate, kCancel };
   Kind kind = Kind::kGet;
-  Variable variable = Variable::kSS;    // get, update
-  Interval interval = Interval::kSSI;   // set, reset
-  double value = 0.0;                   // update, set
+  Variable variable = Variable::kSS;   // get, update
+  Interval interval = Interval::kSSI;  // set, reset
+  double value = 0.0;                  // update, set
 
   std::string describe() const;
 };

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "yamabico_leg/core/path_integration.h"
-#include "yamabico_leg/core/wheel_driver.h"
+#include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
 namespace core {

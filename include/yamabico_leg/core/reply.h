@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -27,8 +27,8 @@ struct Reply {
   std::string detail;       // condition that ended it, "terminate", speed limit, error message
   std::string variable;     // VALUE / SIGNAL: the variable or interval ("SS", "SSI")
   double value = 0.0;
-  double time = 0.0;        // s, the instant of the event (inside a control period)
-  LegStatus status;         // at that instant
+  double time = 0.0;    // s, the instant of the event (inside a control period)
+  LegVariables status;  // at that instant
 };
 
 const char* replyKindName(Reply::Kind kind);  // "ACCEPTED", ...

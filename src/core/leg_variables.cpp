@@ -1,5 +1,5 @@
 // Names, kinds and values of the leg status variables (paper Table 1, section 2.1 (5)).
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 
 #include <cctype>
 #include <cmath>
@@ -143,7 +143,7 @@ std::string formatNumber(double value) {
   return text;
 }
 
-double LegStatus::value(Variable variable) const {
+double LegVariables::value(Variable variable) const {
   switch (variable) {
     case Variable::kXX:
       return xx;

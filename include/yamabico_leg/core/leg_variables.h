@@ -40,7 +40,7 @@ std::string formatNumber(double value);
 // |VR - VL| at or below this is "moving straight" (SPEC 2).
 constexpr double kStraightTolerance = 1e-9;
 
-struct LegStatus {
+struct LegVariables {
   double xx = 0.0;   // m, odom frame
   double yy = 0.0;   // m
   double dd = 0.0;   // rad, continuous (unwrapped)
@@ -51,8 +51,8 @@ struct LegStatus {
   double sso = 0.0;
   double vr = 0.0;  // m/s, right wheel surface speed, positive forward
   double vl = 0.0;
-  bool str = true;  // |VR - VL| <= kStraightTolerance
-  bool cns = true;  // both wheels at their target speeds (zero acceleration)
+  bool str = true;          // |VR - VL| <= kStraightTolerance
+  bool cns = true;          // both wheels at their target speeds (zero acceleration)
   uint32_t command_id = 0;  // executing motion command, 0 when idle
   uint32_t queued = 0;      // motion commands waiting behind it
 

@@ -6,16 +6,16 @@
 #include <string>
 
 #include "yamabico_leg/core/leg_parameters.h"
-#include "yamabico_leg/core/leg_status.h"
+#include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/reply.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
 
-class LegStatusTest : public ::testing::Test {};
+class LegVariablesTest : public ::testing::Test {};
 
-TEST_F(LegStatusTest, NamesEveryVariableCanonically) {
+TEST_F(LegVariablesTest, NamesEveryVariableCanonically) {
   EXPECT_STREQ(variableName(Variable::kXX), "XX");
   EXPECT_STREQ(variableName(Variable::kYY), "YY");
   EXPECT_STREQ(variableName(Variable::kDD), "DD");
@@ -33,7 +33,7 @@ TEST_F(LegStatusTest, NamesEveryVariableCanonically) {
   EXPECT_STREQ(quantityName(Quantity::kSpeed), "a speed");
 }
 
-TEST_F(LegStatusTest, ReadsVariableNamesCaseInsensitively) {
+TEST_F(LegVariablesTest, ReadsVariableNamesCaseInsensitively) {
   EXPECT_EQ(variableFromName("XX"), Variable::kXX);
   EXPECT_EQ(variableFromName("yy"), Variable::kYY);
   EXPECT_EQ(variableFromName("Dd"), Variable::kDD);
@@ -46,14 +46,14 @@ TEST_F(LegStatusTest, ReadsVariableNamesCaseInsensitively) {
   EXPECT_EQ(variableFromName("VL"), Variable::kVL);
 }
 
-TEST_F(LegStatusTest, AcceptsPaperDigitZeroSpellings) {
+TEST_F(LegVariablesTest, AcceptsPaperDigitZeroSpellings) {
   EXPECT_EQ(variableFromName("XX0"), Variable::kXXO);
   EXPECT_EQ(variableFromName("YY0"), Variable::kYYO);
   EXPECT_EQ(variableFromName("dd0"), Variable::kDDO);
   EXPECT_EQ(variableFromName("SS0"), Variable::kSSO);
 }
 
-TEST_F(LegStatusTest, RejectsUnknownVariableNames) {
+TEST_F(LegVariablesTest, RejectsUnknownVariableNames) {
   EXPECT_FALSE(variableFromName("").has_value());
   EXPECT_FALSE(variableFromName("X").has_value());
   EXPECT_FALSE(variableFromName("XXX").has_value());
@@ -63,7 +63,7 @@ TEST_F(LegStatusTest, RejectsUnknownVariableNames) {
   EXPECT_FALSE(variableFromName("XX ").has_value());
 }
 
-TEST_F(LegStatusTest, ReadsIntervalNamesIncludingPaperSsAndDd) {
+TEST_F(LegVariablesTest, ReadsIntervalNamesIncludingPaperSsAndDd) {
   EXPECT_EQ(intervalFromName("SSI"), Interval::kSSI);
   EXPECT_EQ(intervalFromName("ddi"), Interval::kDDI);
   EXPECT_EQ(intervalFromName("SS"), Interval::kSSI);  // "set (SS, 10)"
@@ -73,7 +73,7 @@ TEST_F(LegStatusTest, ReadsIntervalNamesIncludingPaperSsAndDd) {
   EXPECT_FALSE(intervalFromName("DD1").has_value());
 }
 
-TEST_F(LegStatusTest, OnlyPositionsHeadingAndDistanceAreUpdatable) {
+TEST_F(LegVariablesTest, OnlyPositionsHeadingAndDistanceAreUpdatable) {
   EXPECT_TRUE(isUpdatable(Variable::kXX));
   EXPECT_TRUE(isUpdatable(Variable::kYY));
   EXPECT_TRUE(isUpdatable(Variable::kDD));
@@ -86,7 +86,7 @@ TEST_F(LegStatusTest, OnlyPositionsHeadingAndDistanceAreUpdatable) {
   EXPECT_FALSE(isUpdatable(Variable::kVL));
 }
 
-TEST_F(LegStatusTest, GivesEachVariableItsQuantity) {
+TEST_F(LegVariablesTest, GivesEachVariableItsQuantity) {
   EXPECT_EQ(quantityOf(Variable::kXX), Quantity::kLength);
   EXPECT_EQ(quantityOf(Variable::kYY), Quantity::kLength);
   EXPECT_EQ(quantityOf(Variable::kSS), Quantity::kLength);
@@ -101,8 +101,8 @@ TEST_F(LegStatusTest, GivesEachVariableItsQuantity) {
   EXPECT_EQ(quantityOf(Interval::kDDI), Quantity::kAngle);
 }
 
-TEST_F(LegStatusTest, ValueReadsTheNamedField) {
-  LegStatus status;
+TEST_F(LegVariablesTest, ValueReadsTheNamedField) {
+  LegVariables status;
   status.xx = 1;
   status.yy = 2;
   status.dd = 3;
@@ -125,8 +125,8 @@ TEST_F(LegStatusTest, ValueReadsTheNamedField) {
   EXPECT_EQ(status.value(Variable::kVL), 10.0);
 }
 
-TEST_F(LegStatusTest, DefaultStatusIsAtRestAtTheOrigin) {
-  LegStatus status;
+TEST_F(LegVariablesTest, DefaultStatusIsAtRestAtTheOrigin) {
+  LegVariables status;
   EXPECT_EQ(status.value(Variable::kXX), 0.0);
   EXPECT_EQ(status.value(Variable::kVL), 0.0);
   EXPECT_TRUE(status.str);
@@ -135,7 +135,7 @@ TEST_F(LegStatusTest, DefaultStatusIsAtRestAtTheOrigin) {
   EXPECT_EQ(status.queued, 0u);
 }
 
-TEST_F(LegStatusTest, FormatsNumbersShortestThatReadBackExactly) {
+TEST_F(LegVariablesTest, FormatsNumbersShortestThatReadBackExactly) {
   EXPECT_EQ(formatNumber(0.0), "0");
   EXPECT_EQ(formatNumber(-2.0), "-2");
   EXPECT_EQ(formatNumber(0.3), "0.3");

@@ -1,5 +1,5 @@
 // The hardware boundary of the core (ros_control style read / write), ROS-free. The ROS side's
-// pluginlib base class yamabico_leg::WheelDriver derives from this.
+// pluginlib base class yamabico_leg::WheelInterface derives from this.
 #pragma once
 
 #include <string>
@@ -43,9 +43,9 @@ struct WheelCommand {
   std::vector<WheelSegment> profile;
 };
 
-class WheelDriver {
+class WheelInterface {
  public:
-  virtual ~WheelDriver() = default;
+  virtual ~WheelInterface() = default;
   // Encoder state at `time` (seconds, the caller's clock). False and `error` on a fault.
   virtual bool read(double time, WheelReading* reading, std::string* error) = 0;
   // Set-points from now on. False and `error` on a fault.
