@@ -57,6 +57,20 @@ const char* stopVariables(Operation operation) {
 
 }  // namespace
 
+int offsetDirection(const MotionCommand& command, Variable variable) {
+  const int speed_sign = command.speed > 0.0 ? 1 : command.speed < 0.0 ? -1 : 0;
+  const bool distance = variable == Variable::kSS || variable == Variable::kSSO;
+  switch (command.operation) {
+    case Operation::kGoStraight:
+      return distance ? speed_sign : 0;
+    case Operation::kSpin:  // right wheel at +speed, left at -speed: counter-clockwise for > 0
+      return distance ? 0 : speed_sign;
+    case Operation::kTurn:  // yaw rate = speed / radius
+      return distance ? speed_sign : speed_sign * (command.radius > 0.0 ? 1 : -1);
+  }
+  return 0;
+}
+
 const char* operationName(Operation operation) {
   switch (operation) {
     case Operation::kGoStraight:
@@ -110,6 +124,12 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command) {
       return issue(Part::kRadius, "turn radius must not be 0 (a spin pivots on the centre)",
                    "a non-zero radius");
     }
+    if (std::fabs(command.radius) < kMinTurnRadius) {
+      return issue(Part::kRadius,
+                   "turn radius must be at least " + formatNumber(kMinTurnRadius) +
+                       " m in magnitude, got " + formatNumber(command.radius),
+                   "|radius| >= " + formatNumber(kMinTurnRadius) + " m");
+    }
   } else if (command.radius != 0.0) {  // also catches NaN
     return issue(Part::kRadius,
                  std::string("radius is only meaningful for turn, got ") +
@@ -119,6 +139,12 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command) {
   if (!std::isfinite(command.speed)) {
     return issue(Part::kSpeed, "speed must be finite, got " + formatNumber(command.speed),
                  "a finite speed");
+  }
+  if (std::fabs(command.speed) > kMaxCommandSpeed) {
+    return issue(Part::kSpeed,
+                 "speed must be within +-" + formatNumber(kMaxCommandSpeed) + " m/s, got " +
+                     formatNumber(command.speed),
+                 "|speed| <= " + formatNumber(kMaxCommandSpeed) + " m/s");
   }
   for (std::size_t i = 0; i < command.until.size(); ++i) {
     const TerminatingCondition& c = command.until[i];
@@ -138,6 +164,16 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command) {
       return issue(Part::kCondition, "'until " + c.describe() + "': the target must be finite",
                    "a finite target", i);
     }
+    const bool speed_target =
+        c.kind == Kind::kSpeed ||
+        (c.kind == Kind::kVariable && (c.variable == Variable::kVR || c.variable == Variable::kVL));
+    const double limit = speed_target ? kMaxCommandSpeed : kMaxCoordinate;
+    if ((c.kind == Kind::kVariable || c.kind == Kind::kSpeed) && std::fabs(c.value) > limit) {
+      return issue(Part::kCondition,
+                   "'until " + c.describe() + "': the target must be within +-" +
+                       formatNumber(limit) + (speed_target ? " m/s" : " (m or rad)"),
+                   "|target| <= " + formatNumber(limit), i);
+    }
   }
   if (command.stop) {
     if (command.until.size() != 1) {
@@ -155,6 +191,23 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command) {
                    std::string("'and stop' on ") + operationName(op) + " needs its 'until' on " +
                        stopVariables(op) + ", got " + got,
                    std::string("an 'until' on ") + stopVariables(op));
+    }
+    // An offset target starts from 0 at the latch: it must lie where the motion goes, or the robot
+    // drives away from it and never stops (doc/semantics.md, and stop). Absolute SS / DD targets
+    // are checked when the command starts.
+    if (c.variable == Variable::kSSO || c.variable == Variable::kDDO) {
+      const int direction = offsetDirection(command, c.variable);
+      const int side = c.value > 0.0 ? 1 : c.value < 0.0 ? -1 : 0;
+      if (side != 0 && direction != side) {
+        return issue(
+            Part::kStop,
+            "'and stop' with 'until " + c.describe() + "': the target is " +
+                (direction == 0 ? "never reached (the command does not move " +
+                                      std::string(variableName(c.variable)) + ")"
+                                : std::string("behind the motion (") + variableName(c.variable) +
+                                      " goes " + (direction > 0 ? "up" : "down") + ")"),
+            "a target in the direction of the motion");
+      }
     }
   }
   return std::nullopt;
@@ -206,6 +259,13 @@ std::optional<CommandIssue> checkControlCommand(const ControlCommand& command) {
                      std::string("update (") + variableName(command.variable) +
                          "): the value must be finite, got " + formatNumber(command.value),
                      "a finite value");
+      }
+      if (std::fabs(command.value) > kMaxCoordinate) {
+        return issue(Part::kValue,
+                     std::string("update (") + variableName(command.variable) +
+                         "): the value is out of range +-" + formatNumber(kMaxCoordinate) +
+                         ", got " + formatNumber(command.value),
+                     "|value| <= " + formatNumber(kMaxCoordinate));
       }
       return std::nullopt;
     case ControlCommand::Kind::kSet:

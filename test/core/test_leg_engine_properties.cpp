@@ -197,7 +197,8 @@ double conditionTarget(Gen& g, const std::string& var, const MotionSpec& m,
   if (m.operation == "turn" && m.speed != 0.0) yaw = (m.speed / m.radius) > 0 ? 1.0 : -1.0;
   if (m.operation == "spin" && m.speed != 0.0) yaw = dir;
   if (g.chance(0.03)) return 0.0;
-  if (g.chance(0.03)) return g.sign() * 1e3;  // unreachable
+  // Unreachable, inside the command value ranges (doc/semantics.md): 100 m/s for speeds.
+  if (g.chance(0.03)) return g.sign() * (var[0] == 'V' ? 50.0 : 1e3);
   const bool reachable = g.chance(0.85);
   if (var == "SSO") return reachable ? dir * g.uni(0.01, 1.2) : g.uni(-1.5, 1.5);
   if (var == "DDO") return reachable ? yaw * g.uni(0.02, 3.0) : g.uni(-3.0, 3.0);
@@ -293,6 +294,17 @@ GenCommand motionCommand(Gen& g, const LegParameters& p) {
   }
   if (allowed && g.chance(0.5)) {
     m.stop = true;
+    // An offset target behind the motion (or on a command that does not move it) is an error
+    // (doc/semantics.md, and stop): the offset starts at 0, so the target's sign must be the
+    // direction of the motion: SS goes with the speed; DD with the speed for spin and with
+    // speed / radius for turn.
+    const std::string& v = m.until[0].variable;
+    const double k = m.until[0].value;
+    if ((v == "SSO" || v == "DDO") && k != 0.0) {
+      double rate = m.speed;
+      if (v == "DDO" && m.operation == "turn") rate = m.speed / m.radius;
+      if (!(rate * k > 0.0)) c.invalid = true;
+    }
   } else if (!allowed && g.chance(0.02)) {
     m.stop = true;
     c.invalid = true;

@@ -15,6 +15,15 @@ namespace core {
 
 enum class Operation { kGoStraight, kTurn, kSpin };
 
+// The ranges of command values (doc/semantics.md, value ranges). With every parameter in its own
+// range (tread <= 10 m), a command inside them has finite wheel targets: |rts|, |lts| <=
+// kMaxCommandSpeed * (1 + 5 m / kMinTurnRadius) < 1e9 m/s before the max_wheel_speed scaling.
+// kMaxCoordinate bounds positions, distances and angles (targets and `update` values): at 1e6 the
+// spacing of doubles is 1.2e-10, so offsets such as XXO stay exact to the 1e-9 of the contract.
+constexpr double kMaxCommandSpeed = 100.0;  // m/s, |speed| of a motion command or a speed target
+constexpr double kMinTurnRadius = 1e-6;     // m, |radius| of a turn
+constexpr double kMaxCoordinate = 1e6;      // m or rad, |value| of a target or an update
+
 const char* operationName(Operation operation);  // "gostraight", "turn", "spin"
 
 // <terminating condition> (paper 2.2.1 (5)).
@@ -56,6 +65,10 @@ struct CommandIssue {
   std::string message;        // what and why: "turn radius must not be 0 (...)"
   std::string expected;       // what would have been accepted: "a non-zero radius"
 };
+
+// The direction in which the command moves SS (variable SS or SSO) or DD (DD or DDO) once at its
+// targets: +1 up, -1 down, 0 not at all.
+int offsetDirection(const MotionCommand& command, Variable variable);
 
 // Checks what the grammar cannot: finite numbers, turn radius != 0, `and stop` allowed (SPEC 3.1,
 // 4.6). Returns an error message, or nothing when the command is valid.

@@ -1,0 +1,199 @@
+// Hostile inputs to the core (doc/contract.md 8, robustness): values that are finite but overflow,
+// intervals too small for the control rate, `and stop` aimed behind the motion, coordinates so
+// large that offsets lose their precision. Each case failed before its fix (the robustness issue
+// lists the reproducers); the expected values are derived by hand in the comments.
+//
+// Defaults (LegParameters): tread 0.36 m, max_wheel_speed 1 m/s, acceleration a = 0.5 m/s^2,
+// synchronized transients, 100 Hz.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "yamabico_leg/core/kinematic_simulator.h"
+#include "yamabico_leg/core/leg_engine.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace {
+
+using Kind = Reply::Kind;
+
+class HostileInputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim_ = std::make_unique<KinematicSimulator>(params_.tread, params_.wheel_radius,
+                                                SimulatorOptions());
+    engine_ = std::make_unique<LegEngine>(params_, sim_.get());
+  }
+
+  ExecuteResult exec(const std::string& text) {
+    ExecuteResult r = engine_->execute(text);
+    collect();
+    return r;
+  }
+
+  void tick() {
+    engine_->tick(static_cast<double>(ticks_) / params_.control_rate);
+    ++ticks_;
+    collect();
+    const LegVariables& s = engine_->status();
+    for (double v : {s.xx, s.yy, s.dd, s.ss, s.xxo, s.yyo, s.ddo, s.sso, s.vr, s.vl}) {
+      ASSERT_TRUE(std::isfinite(v)) << "non-finite status at tick " << ticks_;
+    }
+  }
+
+  // Ticks until idle and at rest; false after `limit` seconds of simulated time.
+  bool runUntilIdle(double limit) {
+    while (static_cast<double>(ticks_) / params_.control_rate <= limit) {
+      tick();
+      if (::testing::Test::HasFatalFailure()) return false;
+      if (!engine_->busy() && engine_->atRest()) return true;
+    }
+    return false;
+  }
+
+  void collect() {
+    for (Reply& r : engine_->takeReplies()) replies_.push_back(std::move(r));
+  }
+
+  int count(Kind kind) const {
+    int n = 0;
+    for (const Reply& r : replies_) n += r.kind == kind;
+    return n;
+  }
+
+  const Reply* find(Kind kind, uint32_t id) const {
+    for (const Reply& r : replies_) {
+      if (r.kind == kind && r.command_id == id) return &r;
+    }
+    return nullptr;
+  }
+
+  // A rejected text: an error that says what, nothing accepted, nothing moving.
+  void expectRejected(const std::string& text, const std::string& mentions) {
+    const int accepted_before = count(Kind::kAccepted);
+    const ExecuteResult r = exec(text);
+    EXPECT_FALSE(r.success) << text;
+    EXPECT_NE(r.message.find(mentions), std::string::npos)
+        << "'" << text << "' error: '" << r.message << "' should mention '" << mentions << "'";
+    EXPECT_TRUE(r.ids.empty()) << text;
+    EXPECT_EQ(count(Kind::kAccepted), accepted_before) << text;
+  }
+
+  LegParameters params_;
+  std::unique_ptr<KinematicSimulator> sim_;
+  std::unique_ptr<LegEngine> engine_;
+  std::vector<Reply> replies_;
+  long ticks_ = 0;
+};
+
+// Reproducer: `set (SSI, 1e-8); gostraight in 0.4 until SSO = 5 cm and stop` at 100 Hz never ended
+// (the per-tick event cap cut the wheel profile; 14.8 M SIGNAL lines in 3 s). An interval too
+// small for the rate may be rejected or its signals coalesced, but the motion must be exact: from
+// rest, 0.05 m with `and stop` at a = 0.5 is a triangle profile (0.05 < 0.4^2 / a = 0.32 m, the
+// ramps' distance): peak speed sqrt(a * 0.05) = 0.1581 m/s at t = sqrt(0.05 / a) = 0.3162 s, rest
+// at 2 * 0.3162 = 0.6325 s after the start.
+TEST_F(HostileInputTest, IntervalTooSmallForTheRateNeverTruncatesTheMotion) {
+  const ExecuteResult r = exec("set (SSI, 1e-8); gostraight in 0.4 until SSO = 5 cm and stop");
+  if (!r.success) {
+    // Rejected whole: it names the interval and nothing runs.
+    EXPECT_NE(r.message.find("SSI"), std::string::npos) << r.message;
+    EXPECT_EQ(count(Kind::kAccepted), 0);
+    for (int i = 0; i < 100; ++i) tick();
+    EXPECT_EQ(engine_->status().ss, 0.0);
+    return;
+  }
+  ASSERT_EQ(r.ids.size(), 1u);
+  ASSERT_TRUE(runUntilIdle(5.0)) << "the command never ended";
+  const Reply* started = find(Kind::kStarted, r.ids[0]);
+  const Reply* done = find(Kind::kTerminated, r.ids[0]);
+  ASSERT_NE(started, nullptr);
+  ASSERT_NE(done, nullptr);
+  EXPECT_NEAR(done->status.sso, 0.05, 1e-9);
+  EXPECT_NEAR(done->time - started->time, 2.0 * std::sqrt(0.05 / 0.5), 1e-5);
+  EXPECT_NEAR(done->status.vr, 0.0, 1e-9);
+  // Coalesced signals: at most a bounded number of replies, never one per 1e-8 m.
+  EXPECT_LT(count(Kind::kSignal), 100000);
+}
+
+// A finite speed or radius whose wheel targets overflow: rts = (r + 0.18) / r * v.
+// turn with 0.1 in 1e308: rts = 2.8e308 = inf; turn with 1e-310 in 0.3: (0.18 / 1e-310) * 0.3 =
+// inf. Rejected at once, and the command already executing is untouched (it was ABORTED as a
+// "driver fault" before the fix).
+TEST_F(HostileInputTest, TargetsThatWouldOverflowAreRejectedWithoutTouchingTheRunningCommand) {
+  const ExecuteResult first = exec("gostraight in 0.2");
+  ASSERT_TRUE(first.success);
+  for (int i = 0; i < 50; ++i) tick();
+  expectRejected("turn with 0.1 in 1e308", "speed");
+  expectRejected("turn with 1e-310 in 0.3", "radius");
+  MotionCommand c;
+  c.operation = Operation::kTurn;
+  c.radius = 0.1;
+  c.speed = 1e308;
+  const ExecuteResult structured = engine_->execute(c);
+  collect();
+  EXPECT_FALSE(structured.success);
+  for (int i = 0; i < 50; ++i) tick();
+  EXPECT_EQ(count(Kind::kAborted), 0);
+  EXPECT_EQ(engine_->status().command_id, first.ids[0]);
+  // 0.2 m/s reached after 0.4 s; at t = 0.99 s: 0.04 + 0.2 * 0.59 = 0.158 m.
+  EXPECT_NEAR(engine_->status().ss, 0.04 + 0.2 * 0.59, 1e-9);
+}
+
+// `and stop` with the target behind the motion can never end (the robot drives away from it).
+TEST_F(HostileInputTest, AndStopWithTheTargetBehindTheMotionIsAnError) {
+  expectRejected("gostraight in -0.3 until SSO = 1 and stop", "and stop");
+  expectRejected("gostraight in 0.3 until SSO = -1 and stop", "and stop");
+  // spin in 0.5: right wheel forward, counter-clockwise, DD increases.
+  expectRejected("spin in 0.5 until DDO = -1 and stop", "and stop");
+  // turn with -0.5 (right) in 0.3 forward: DD decreases, SS increases.
+  expectRejected("turn with -0.5 in 0.3 until DDO = 1 and stop", "and stop");
+  expectRejected("turn with -0.5 in 0.3 until SSO = -1 and stop", "and stop");
+  // The same aimed ahead is fine: backward 0.1 m from rest (triangle: 0.1 < 0.3^2 / 0.5).
+  const ExecuteResult ok = exec("gostraight in -0.3 until SSO = -0.1 and stop");
+  ASSERT_TRUE(ok.success) << ok.message;
+  ASSERT_TRUE(runUntilIdle(5.0));
+  const Reply* done = find(Kind::kTerminated, ok.ids[0]);
+  ASSERT_NE(done, nullptr);
+  EXPECT_NEAR(done->status.sso, -0.1, 1e-9);
+}
+
+// Reproducer: `update (SS, 1e15)` then `turn with 1 in 0.3 until XXO = 0.5` never ended (absolute
+// SS in the arithmetic). A coordinate that large is out of range, or the offsets stay exact.
+// turn with 1 in 0.3 from the origin heading 0: XXO = sin(DD) * 1 reaches 0.5 at DD = pi / 6.
+TEST_F(HostileInputTest, HugeCoordinatesAreRejectedOrKeepOffsetsExact) {
+  for (const char* update : {"update (SS, 1e15)", "update (XX, 1e15)", "update (DD, 1e15)"}) {
+    SCOPED_TRACE(update);
+    SetUp();
+    replies_.clear();
+    ticks_ = 0;
+    const ExecuteResult u = exec(update);
+    const ExecuteResult r = exec("turn with 1 in 0.3 until XXO = 0.5");
+    ASSERT_TRUE(r.success) << r.message;
+    if (!u.success) EXPECT_NE(u.message.find("range"), std::string::npos) << u.message;
+    ASSERT_TRUE(runUntilIdle(30.0) || find(Kind::kTerminated, r.ids[0]) != nullptr)
+        << "the turn never ended";
+    const Reply* done = find(Kind::kTerminated, r.ids[0]);
+    ASSERT_NE(done, nullptr);
+    EXPECT_NEAR(done->status.xxo, 0.5, 1e-9);
+    EXPECT_NEAR(done->status.ddo, std::asin(0.5), 1e-3);
+  }
+}
+
+// The largest coordinates that are accepted keep the offsets exact to the contract's 1e-9.
+TEST_F(HostileInputTest, LargestAcceptedCoordinateKeepsConditionsExact) {
+  ASSERT_TRUE(exec("update (SS, 1e6); update (XX, -1e6); update (DD, 1e6)").success);
+  const ExecuteResult r = exec("gostraight in 0.3 until SSO = 0.5");
+  ASSERT_TRUE(r.success) << r.message;
+  for (int i = 0; i < 400 && !find(Kind::kTerminated, r.ids[0]); ++i) tick();
+  const Reply* done = find(Kind::kTerminated, r.ids[0]);
+  ASSERT_NE(done, nullptr);
+  EXPECT_NEAR(done->status.sso, 0.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace core
+}  // namespace yamabico_leg
