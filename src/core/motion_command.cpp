@@ -146,6 +146,12 @@ std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command) {
                      formatNumber(command.speed),
                  "|speed| <= " + formatNumber(kMaxCommandSpeed) + " m/s");
   }
+  if (command.tag.size() > kMaxTagBytes) {
+    return issue(Part::kTag,
+                 "tag must be at most " + std::to_string(kMaxTagBytes) + " bytes, got " +
+                     std::to_string(command.tag.size()),
+                 "a tag of at most " + std::to_string(kMaxTagBytes) + " bytes");
+  }
   for (std::size_t i = 0; i < command.until.size(); ++i) {
     const TerminatingCondition& c = command.until[i];
     using Kind = TerminatingCondition::Kind;

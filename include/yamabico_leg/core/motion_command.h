@@ -23,6 +23,9 @@ enum class Operation { kGoStraight, kTurn, kSpin };
 constexpr double kMaxCommandSpeed = 100.0;  // m/s, |speed| of a motion command or a speed target
 constexpr double kMinTurnRadius = 1e-6;     // m, |radius| of a turn
 constexpr double kMaxCoordinate = 1e6;      // m or rad, |value| of a target or an update
+// A tag is echoed in every reply about its command: a bound keeps a reply small (the ROS node
+// copies replies to its publisher and history).
+constexpr std::size_t kMaxTagBytes = 256;
 
 const char* operationName(Operation operation);  // "gostraight", "turn", "spin"
 
@@ -59,6 +62,7 @@ struct CommandIssue {
     kStop,       // MotionCommand::stop
     kVariable,   // ControlCommand::variable / interval
     kValue,      // ControlCommand::value
+    kTag,        // MotionCommand::tag
   };
   Part part = Part::kValue;
   std::size_t condition = 0;  // kCondition: index into MotionCommand::until
