@@ -194,6 +194,29 @@ TEST_F(HostileInputTest, LargestAcceptedCoordinateKeepsConditionsExact) {
   EXPECT_NEAR(done->status.sso, 0.5, 1e-9);
 }
 
+// Reproducer: a 1 MB tag was copied into every reply about its command (and stalled the node's
+// control loop). At most 256 bytes are accepted; the reply echoes the tag whole.
+TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
+  MotionCommand c;
+  c.speed = 0.1;
+  c.tag = std::string(257, 'x');
+  ExecuteResult r = engine_->execute(c);
+  collect();
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("256"), std::string::npos) << r.message;
+  c.tag = std::string(1 << 20, 'x');
+  EXPECT_FALSE(engine_->execute(c).success);
+  c.tag = std::string(256, 'y');
+  r = engine_->execute(c);
+  collect();
+  ASSERT_TRUE(r.success) << r.message;
+  tick();
+  const Reply* started = find(Kind::kStarted, r.ids[0]);
+  ASSERT_NE(started, nullptr);
+  EXPECT_EQ(started->tag, std::string(256, 'y'));
+  EXPECT_EQ(count(Kind::kAccepted), 1);
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace yamabico_leg
