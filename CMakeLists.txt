@@ -59,7 +59,6 @@ target_link_libraries(leg_plan yamabico_leg_config yamabico_leg_core CLI11::CLI1
 # Where leg_plan finds plot_leg_plan.py in a devel-space build (installed: beside the executable).
 target_compile_definitions(leg_plan PRIVATE
   YAMABICO_LEG_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
-install(TARGETS leg_plan RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/plot_leg_plan.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
@@ -92,7 +91,10 @@ target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(leg_cmd ${catkin_LIBRARIES})
 add_dependencies(leg_cmd ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS leg_node leg_cmd yamabico_leg_ros yamabico_leg_drivers
+# Every library (the core and yamabico_leg_config too: leg_node and leg_plan load them) and every
+# executable. test/install/test_install_space.sh checks that the install space runs on its own.
+install(TARGETS yamabico_leg_core yamabico_leg_config yamabico_leg_ros yamabico_leg_drivers
+                leg_node leg_cmd leg_plan
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -102,7 +104,15 @@ install(DIRECTORY include/yamabico_leg/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DES
 install(PROGRAMS scripts/demo_brain.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
-# Tests.
+# Tests. A listed test whose file is missing is a configure error, never a silent skip.
+function(yamabico_require_test_files)
+  foreach(file ${ARGN})
+    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+      message(FATAL_ERROR "yamabico_leg: the listed test file ${file} does not exist")
+    endif()
+  endforeach()
+endfunction()
+
 if(CATKIN_ENABLE_TESTING)
   set(YAMABICO_CORE_TESTS
     test_leg_variables
@@ -116,27 +126,35 @@ if(CATKIN_ENABLE_TESTING)
     test_leg_engine_properties
   )
   foreach(name ${YAMABICO_CORE_TESTS})
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/${name}.cpp)
-      catkin_add_gtest(${name} test/core/${name}.cpp)
-      # catkin_add_gtest links gtest only: gtest_main (static) supplies main() unless the test has one.
-      target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
-    endif()
+    yamabico_require_test_files(test/core/${name}.cpp)
+    catkin_add_gtest(${name} test/core/${name}.cpp)
+    # catkin_add_gtest links gtest only: gtest_main (static) supplies main() unless the test has one.
+    target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
   endforeach()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_leg_plan.cpp)
-    catkin_add_gtest(test_leg_plan test/tools/test_leg_plan.cpp)
-    target_link_libraries(test_leg_plan yamabico_leg_config yamabico_leg_core)
-    target_compile_definitions(test_leg_plan PRIVATE
-      LEG_PLAN_EXECUTABLE="$<TARGET_FILE:leg_plan>"
-      PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    add_dependencies(test_leg_plan leg_plan)
-    target_link_libraries(test_leg_plan nlohmann_json::nlohmann_json)
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_leg_config.cpp)
-    catkin_add_gtest(test_leg_config test/tools/test_leg_config.cpp)
-    target_link_libraries(test_leg_config yamabico_leg_config yamabico_leg_core)
-    target_compile_definitions(test_leg_config PRIVATE
-      PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  endif()
+  yamabico_require_test_files(test/tools/test_leg_plan.cpp test/tools/test_leg_config.cpp)
+  catkin_add_gtest(test_leg_plan test/tools/test_leg_plan.cpp)
+  target_link_libraries(test_leg_plan yamabico_leg_config yamabico_leg_core)
+  target_compile_definitions(test_leg_plan PRIVATE
+    LEG_PLAN_EXECUTABLE="$<TARGET_FILE:leg_plan>"
+    PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(test_leg_plan leg_plan)
+  target_link_libraries(test_leg_plan nlohmann_json::nlohmann_json)
+  catkin_add_gtest(test_leg_config test/tools/test_leg_config.cpp)
+  target_link_libraries(test_leg_config yamabico_leg_config yamabico_leg_core)
+  target_compile_definitions(test_leg_config PRIVATE
+    PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+  # The core includes nothing of ROS (README "How the code is laid out"): every core file is
+  # preprocessed with the core's include directories and each header it pulls in is checked
+  # against the installed ROS packages (ROS headers live in /usr/include on Debian, so include
+  # directories alone cannot keep them out).
+  yamabico_require_test_files(test/build/check_core_ros_free.sh)
+  # (Lists joined by ':': a ';' would split the command.)
+  string(REPLACE ";" ":" YAMABICO_ROS_PACKAGE_LIST
+         "${YAMABICO_ROS_COMPONENTS};${catkin_ALL_FOUND_COMPONENTS};message_generation;catkin")
+  string(REPLACE ";" ":" YAMABICO_ROS_INCLUDE_LIST "${catkin_INCLUDE_DIRS}")
+  catkin_run_tests_target(build core_ros_free core_ros_free.xml
+    COMMAND "bash ${CMAKE_CURRENT_SOURCE_DIR}/test/build/check_core_ros_free.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/core_ros_free.xml ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} '$<JOIN:$<TARGET_PROPERTY:yamabico_leg_core,INCLUDE_DIRECTORIES>,:>' '${YAMABICO_ROS_PACKAGE_LIST}' '${YAMABICO_ROS_INCLUDE_LIST}'")
 endif()
 
 # ROS tests: a plain gtest of the URDF geometry and the conversions, and rostests that start
@@ -149,18 +167,26 @@ if(CATKIN_ENABLE_TESTING)
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
           joint_topic_driver fast_clock)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/${name}.test)
-      add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
-      target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
-      target_link_libraries(test_ros_${name} yamabico_leg_ros)
-      target_compile_definitions(test_ros_${name} PRIVATE
-        LEG_CMD_EXECUTABLE="$<TARGET_FILE:leg_cmd>")
-      add_dependencies(test_ros_${name} leg_node yamabico_leg_drivers leg_cmd)
-    endif()
+    yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
+    add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
+    target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
+    target_link_libraries(test_ros_${name} yamabico_leg_ros)
+    target_compile_definitions(test_ros_${name} PRIVATE
+      LEG_CMD_EXECUTABLE="$<TARGET_FILE:leg_cmd>")
+    add_dependencies(test_ros_${name} leg_node yamabico_leg_drivers leg_cmd)
   endforeach()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/rviz_screenshot.test)
-    add_rostest(test/ros/rviz_screenshot.test DEPENDENCIES leg_node yamabico_leg_drivers)
-  endif()
+  yamabico_require_test_files(test/ros/rviz_screenshot.test test/ros/rviz_screenshot.py)
+  add_rostest(test/ros/rviz_screenshot.test DEPENDENCIES leg_node yamabico_leg_drivers)
+
+  # The install space runs on its own: installs the build into a temporary prefix and, with only
+  # its setup.bash sourced and the source and build trees hidden, runs leg_plan, leg_node with each
+  # driver plugin and leg_cmd against it.
+  yamabico_require_test_files(test/install/test_install_space.sh)
+  get_filename_component(YAMABICO_REAL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
+  catkin_run_tests_target(install install_space install_space.xml
+    COMMAND "bash ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/install_space.xml ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_PREFIX} ${YAMABICO_REAL_SOURCE_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CATKIN_DEVEL_PREFIX} ${CMAKE_INSTALL_PREFIX}"
+    DEPENDENCIES yamabico_leg_core yamabico_leg_config yamabico_leg_ros yamabico_leg_drivers
+                 leg_node leg_cmd leg_plan ${PROJECT_NAME}_generate_messages)
 endif()
 
 # ---------------------------------------------------------------------------------------------

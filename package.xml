@@ -13,10 +13,16 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
-  <depend>eigen</depend>
+  <!-- The core and the offline tools. Keys of rosdep's base.yaml (Debian names in brackets):
+       eigen (libeigen3-dev: header-only, used in the core's .cpp files only, so build time),
+       yaml-cpp (libyaml-cpp-dev: yamabico_leg_config links it), and leg_plan's header-only
+       cli11 (libcli11-dev) and nlohmann-json-dev (nlohmann-json3-dev). -->
+  <build_depend>eigen</build_depend>
   <depend>yaml-cpp</depend>
+  <build_depend>cli11</build_depend>
+  <build_depend>nlohmann-json-dev</build_depend>
 
-  <!-- ROS interface (SPEC 5): leg_node, its messages and services, the driver plugins. -->
+  <!-- ROS interface (README "ROS interface"): leg_node, its messages and services, the driver plugins. -->
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <depend>roscpp</depend>
@@ -35,6 +41,8 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- leg_plan draws its figures with the installed plot_leg_plan.py. -->
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
