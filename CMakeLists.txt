@@ -118,6 +118,7 @@ if(CATKIN_ENABLE_TESTING)
     test_leg_variables
     test_command_parser
     test_path_integration
+    test_wheel_profile
     test_odometry
     test_kinematic_simulator
     test_transient_profiler

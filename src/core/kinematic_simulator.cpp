@@ -8,12 +8,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "yamabico_leg/core/wheel_profile.h"
+
 namespace yamabico_leg {
 namespace core {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // The quadrature starts from panels that turn by at most this much, so that its seven samples
 // cannot alias a fast turn; adaptivity then takes care of the rest (transients, lag).
 constexpr double kMaxPanelTurn = 0.1;  // rad
@@ -57,56 +58,6 @@ std::string checkBound(const char* name, double value, double bound, bool inclus
   }
   if (!std::isfinite(value)) return std::string(name) + " must be finite, got " + number(value);
   return "";
-}
-
-// The set-point of both wheels from an instant t on: left + left_acceleration * s for s in
-// [0, until - t), the same for the right wheel.
-struct SetpointPiece {
-  double left = 0.0;
-  double left_acceleration = 0.0;
-  double right = 0.0;
-  double right_acceleration = 0.0;
-  double until = kInfinity;
-};
-
-// `command.profile` sorted by start, without zero-length segments. `until` is always > t.
-SetpointPiece setpointFrom(const WheelCommand& command, double before_left, double before_right,
-                           double t) {
-  SetpointPiece piece;
-  const std::vector<WheelSegment>& profile = command.profile;
-  if (profile.empty()) {
-    piece.left = command.left_velocity;
-    piece.right = command.right_velocity;
-    return piece;
-  }
-  if (t < profile.front().start) {
-    piece.left = before_left;
-    piece.right = before_right;
-    piece.until = profile.front().start;
-    return piece;
-  }
-  // The last segment that starts at or before t.
-  const auto next = std::upper_bound(
-      profile.begin(), profile.end(), t,
-      [](double time, const WheelSegment& segment) { return time < segment.start; });
-  const WheelSegment& segment = *(next - 1);
-  const double next_start = next == profile.end() ? kInfinity : next->start;
-  if (t < segment.end()) {
-    piece.left = segment.leftVelocityAt(t);
-    piece.right = segment.rightVelocityAt(t);
-    piece.left_acceleration = segment.left_acceleration;
-    piece.right_acceleration = segment.right_acceleration;
-    piece.until = std::min(segment.end(), next_start);
-  } else if (next == profile.end()) {
-    piece.left = command.left_velocity;
-    piece.right = command.right_velocity;
-  } else {
-    // A gap between segments: hold the velocity the previous one ended with.
-    piece.left = segment.leftVelocityAt(segment.end());
-    piece.right = segment.rightVelocityAt(segment.end());
-    piece.until = next_start;
-  }
-  return piece;
 }
 
 // One wheel on one piece, s seconds from its start: set-point c + a s, joint velocity w0 at s = 0.
@@ -364,7 +315,8 @@ bool KinematicSimulator::write(const WheelCommand& command, std::string* error) 
                   " has a negative duration, got " + number(segment.duration));
     }
   }
-  const SetpointPiece now = setpointFrom(command_, before_left_, before_right_, time_);
+  const WheelSetpoint now = setpointFrom(command_.profile, time_, {before_left_, before_right_},
+                                         {command_.left_velocity, command_.right_velocity});
   before_left_ = now.left;
   before_right_ = now.right;
   // Stored in place (the vector keeps its capacity: no allocation per write).
@@ -398,7 +350,8 @@ void KinematicSimulator::advanceTo(double time) {
   // Piece by piece, on each of which both set-points are linear in time.
   double t = time_;
   while (t < time) {
-    const SetpointPiece piece = setpointFrom(command_, before_left_, before_right_, t);
+    const WheelSetpoint piece = setpointFrom(command_.profile, t, {before_left_, before_right_},
+                                             {command_.left_velocity, command_.right_velocity});
     const double end = std::min(piece.until, time);
     const double duration = end - t;
     const WheelMotion left(piece.left, piece.left_acceleration, left_velocity_, tau);

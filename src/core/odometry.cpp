@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "yamabico_leg/core/wheel_profile.h"
+
 namespace yamabico_leg {
 namespace core {
 namespace {
@@ -9,30 +11,28 @@ namespace {
 // The commanded joint velocity of one wheel on [t0, t1], as pieces of (start, duration, v0, a).
 using LinearPiece = OdometryLinearPiece;
 
-// Splits [t0, t1] at the commanded breakpoints; where the command does not cover the interval the
-// last velocity (or `fallback` before any) is held.
+// Splits [t0, t1] at the commanded breakpoints (the set-point rule of wheel_profile.h). Before the
+// profile `fallback` (the measured velocity) is held, after it the velocity it ended with.
 void commandedPieces(const std::vector<WheelSegment>& commanded, double t0, double t1, bool right,
                      double fallback, std::vector<LinearPiece>& pieces) {
   pieces.clear();
-  double t = t0;
-  double held = fallback;
-  for (const WheelSegment& seg : commanded) {
-    const double v0 = right ? seg.right_velocity : seg.left_velocity;
-    const double a = right ? seg.right_acceleration : seg.left_acceleration;
-    const double s0 = std::max(seg.start, t);
-    const double s1 = std::min(seg.end(), t1);
-    if (seg.start > t && t < t1) {  // a gap before this segment
-      const double gap_end = std::min(seg.start, t1);
-      pieces.push_back({t, gap_end - t, held, 0.0});
-      t = gap_end;
-    }
-    if (s1 > s0) {
-      pieces.push_back({s0, s1 - s0, v0 + a * (s0 - seg.start), a});
-      t = s1;
-    }
-    held = v0 + a * seg.duration;
+  const WheelVelocities before{fallback, fallback};
+  WheelVelocities after = before;
+  if (!commanded.empty()) {
+    const WheelSegment& last = commanded.back();
+    after.left = last.left_velocity + last.left_acceleration * last.duration;
+    after.right = last.right_velocity + last.right_acceleration * last.duration;
   }
-  if (t < t1) pieces.push_back({t, t1 - t, held, 0.0});
+  for (double t = t0; t < t1;) {
+    const WheelSetpoint setpoint = setpointFrom(commanded, t, before, after);
+    const double end = std::min(setpoint.until, t1);
+    if (right) {
+      pieces.push_back({t, end - t, setpoint.right, setpoint.right_acceleration});
+    } else {
+      pieces.push_back({t, end - t, setpoint.left, setpoint.left_acceleration});
+    }
+    t = end;
+  }
 }
 
 // Integral and end value of the pieces.
@@ -78,8 +78,8 @@ PathState Odometry::integrate(const PathState& state, const WheelReading& readin
     Wheel w{right ? right_pieces_ : left_pieces_, 0.0, 0.0, 0.0};
     const double v_start = right ? last_.right_velocity : last_.left_velocity;
     const double v_end = right ? reading.right_velocity : reading.left_velocity;
-    const double angle = right ? reading.right_angle - last_.right_angle
-                               : reading.left_angle - last_.left_angle;
+    const double angle =
+        right ? reading.right_angle - last_.right_angle : reading.left_angle - last_.left_angle;
     commandedPieces(commanded, t0, t1, right, v_start, w.pieces);
     const LinearPiece& first = w.pieces.front();
     const LinearPiece& last = w.pieces.back();

@@ -1,7 +1,7 @@
-// Unit tests of the odometry (SPEC 6: from the encoders alone; exact for the ideal base,
-// transients included). Expected values come from closed forms written here and from a composite
-// Simpson integration of the known wheel-speed profile written here, never from the code under
-// test.
+// Unit tests of the odometry (doc/semantics.md "Odometry": from the encoders alone; exact for the
+// ideal base, transients included). Expected values come from closed forms written here and from a
+// composite Simpson integration of the known wheel-speed profile written here, never from the code
+// under test.
 #include "yamabico_leg/core/odometry.h"
 
 #include <gtest/gtest.h>

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "yamabico_leg/core/wheel_interface.h"
+#include "yamabico_leg/core/wheel_profile.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -17,30 +18,16 @@ class IdealEncoders : public WheelInterface {
       : time_(time), left_velocity_(left_velocity), right_velocity_(right_velocity) {}
   bool read(double time, WheelReading* reading, std::string*) override {
     while (time_ < time) {
-      double left = command_.left_velocity, right = command_.right_velocity;
-      double la = 0.0, ra = 0.0, until = time;
-      for (const WheelSegment& seg : command_.profile) {
-        if (seg.duration <= 0.0) continue;
-        if (time_ < seg.start) {
-          until = std::min(until, seg.start);
-          left = left_velocity_;
-          right = right_velocity_;
-          break;
-        }
-        if (time_ < seg.end()) {
-          left = seg.leftVelocityAt(time_);
-          right = seg.rightVelocityAt(time_);
-          la = seg.left_acceleration;
-          ra = seg.right_acceleration;
-          until = std::min(until, seg.end());
-          break;
-        }
-      }
+      // Before the profile the velocity in force (the one at the write) is held.
+      const WheelSetpoint setpoint =
+          setpointFrom(command_.profile, time_, {left_velocity_, right_velocity_},
+                       {command_.left_velocity, command_.right_velocity});
+      const double until = std::min(setpoint.until, time);
       const double d = until - time_;
-      left_angle_ += d * (left + 0.5 * la * d);
-      right_angle_ += d * (right + 0.5 * ra * d);
-      left_velocity_ = left + la * d;
-      right_velocity_ = right + ra * d;
+      left_angle_ += d * (setpoint.left + 0.5 * setpoint.left_acceleration * d);
+      right_angle_ += d * (setpoint.right + 0.5 * setpoint.right_acceleration * d);
+      left_velocity_ = setpoint.left + setpoint.left_acceleration * d;
+      right_velocity_ = setpoint.right + setpoint.right_acceleration * d;
       time_ = until;
     }
     *reading = WheelReading{time_, left_angle_, right_angle_, left_velocity_, right_velocity_};

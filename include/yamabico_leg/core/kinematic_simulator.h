@@ -1,12 +1,13 @@
-// A simulated differential-drive base behind the WheelInterface interface (SPEC 6), like
-// ros_control's diffbot. Ideal by default: each wheel follows the commanded profile exactly and
-// the encoders are exact. The options model a real base.
+// A simulated differential-drive base behind the WheelInterface interface, like ros_control's
+// diffbot (doc/semantics.md "Simulator options"). Ideal by default: each wheel follows the
+// commanded profile exactly and the encoders are exact. The options model a real base.
 //
 // Model (all joint quantities in rad and rad/s, positive forward; REP-103 pose):
-// - The set-point of each wheel is the stored command's profile where a segment covers the time,
-//   the previous set-point (the one in force at the write) before the profile's first segment,
-//   the last segment's end velocity in a gap between segments, and the command's
-//   left_velocity / right_velocity after the profile (always, for an empty profile).
+// - The set-point of each wheel (setpointFrom, wheel_profile.h) is the stored command's profile
+//   where a segment covers the time, the previous set-point (the one in force at the write)
+//   before the profile's first segment, the last segment's end velocity in a gap between
+//   segments, and the command's left_velocity / right_velocity after the profile (always, for an
+//   empty profile).
 // - Joint velocity: equal to the set-point (ideal), or a first-order lag behind it
 //   (motor_time_constant > 0), both in closed form, as are the joint angles.
 // - Ground truth: the true wheel ground speed is wheel_radius * (1 + radius_error) * slip * joint

@@ -1,8 +1,9 @@
-// Odometry from encoder readings alone (SPEC 6). Between two readings each wheel's speed is
-// reconstructed as the commanded profile (its shape only: the breakpoints where accelerations
-// change) plus the unique quadratic correction that matches the measured speeds at both readings
-// and the measured angle increment. The increments of SS and DD therefore come from the encoders
-// exactly, and with an ideal base the reconstruction is the trochoid itself (DESIGN "Odometry").
+// Odometry from encoder readings alone (doc/semantics.md "Odometry"). Between two readings each
+// wheel's speed is reconstructed as the commanded profile (its shape only: the breakpoints where
+// accelerations change, by the set-point rule of wheel_profile.h) plus the unique quadratic
+// correction that matches the measured speeds at both readings and the measured angle increment.
+// The increments of SS and DD therefore come from the encoders exactly, and with an ideal base
+// the reconstruction is the trochoid itself.
 #pragma once
 
 #include <vector>
