@@ -14,6 +14,7 @@ set(YAMABICO_ROS_COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs urdf pluginlib)
 find_package(catkin REQUIRED COMPONENTS ${YAMABICO_ROS_COMPONENTS} message_generation)
+# Eigen: the kinematic simulator's 2-D displacements and rotations (in .cpp files only).
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

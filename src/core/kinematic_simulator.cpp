@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include "yamabico_leg/core/wheel_profile.h"
 
 namespace yamabico_leg {
@@ -122,12 +125,10 @@ struct CentreMotion {
   double v0, v1, vl, p0, p1, yl, pl, tau;
 };
 
-struct XY {
-  double x = 0.0;
-  double y = 0.0;
-};
-XY operator+(const XY& p, const XY& q) { return {p.x + q.x, p.y + q.y}; }
-XY operator*(const XY& p, double k) { return {p.x * k, p.y * k}; }
+// The rotation by an angle of cosine c and sine s.
+Eigen::Matrix2d rotation(double c, double s) {
+  return (Eigen::Matrix2d() << c, -s, s, c).finished();
+}
 
 // cos x and sin x by their Taylor series to the Terms-th terms, which must be as exact as libm for
 // |x| (see cosSin).
@@ -171,8 +172,8 @@ void cosSin(const double* x, double largest, double* cos_x, double* sin_x) {
 // frame's max-norm). On a control tick the first 7 samples are enough: the Gauss error goes as
 // h^7, where Simpson's (h^5) made most transient ticks bisect.
 template <bool Lag>
-XY gaussKronrod(const CentreMotion<Lag>& motion, double phi_base, double a, double b,
-                double tolerance, int depth) {
+Eigen::Vector2d gaussKronrod(const CentreMotion<Lag>& motion, double phi_base, double a, double b,
+                             double tolerance, int depth) {
   const double centre = 0.5 * (a + b);
   const double half = 0.5 * (b - a);
   double v[kNodes], angle[kNodes], cos_angle[kNodes], sin_angle[kNodes];
@@ -185,15 +186,15 @@ XY gaussKronrod(const CentreMotion<Lag>& motion, double phi_base, double a, doub
   }
   cosSin<kNodes>(angle, largest, cos_angle, sin_angle);
   double fx[kNodes], fy[kNodes];
-  XY kronrod;
+  Eigen::Vector2d kronrod = Eigen::Vector2d::Zero();
   for (int k = 0; k < kNodes; ++k) {
     fx[k] = v[k] * cos_angle[k];
     fy[k] = v[k] * sin_angle[k];
-    kronrod.x += kKronrodWeight[k] * fx[k];
-    kronrod.y += kKronrodWeight[k] * fy[k];
+    kronrod.x() += kKronrodWeight[k] * fx[k];
+    kronrod.y() += kKronrodWeight[k] * fy[k];
   }
-  const double error_x = kronrod.x - (5.0 / 9.0 * (fx[1] + fx[5]) + 8.0 / 9.0 * fx[3]);
-  const double error_y = kronrod.y - (5.0 / 9.0 * (fy[1] + fy[5]) + 8.0 / 9.0 * fy[3]);
+  const double error_x = kronrod.x() - (5.0 / 9.0 * (fx[1] + fx[5]) + 8.0 / 9.0 * fx[3]);
+  const double error_y = kronrod.y() - (5.0 / 9.0 * (fy[1] + fy[5]) + 8.0 / 9.0 * fy[3]);
   if (depth <= 0 || half * (std::abs(error_x) + std::abs(error_y)) <= tolerance) {
     return kronrod * half;
   }
@@ -208,28 +209,27 @@ XY gaussKronrod(const CentreMotion<Lag>& motion, double phi_base, double a, doub
 // and the rounding of theta0 + phi (up to half an ulp of a heading of hundreds of radians) never
 // enters: on long runs its random walk over the panels would cost a few 1e-13 m.
 template <bool Lag>
-XY positionIncrement(const CentreMotion<Lag>& motion, double duration, double theta0) {
+Eigen::Vector2d positionIncrement(const CentreMotion<Lag>& motion, double duration, double theta0) {
   const double turn =
       duration * std::max({std::abs(motion.yawRate(0.0)), std::abs(motion.yawRate(0.5 * duration)),
                            std::abs(motion.yawRate(duration))});
   const int panels = turn <= kMaxPanelTurn
                          ? 1
                          : static_cast<int>(std::min(kMaxPanels, std::ceil(turn / kMaxPanelTurn)));
-  XY sum;  // in the frame of theta0
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();  // in the frame of theta0
   double a = 0.0;
   for (int i = 1; i <= panels; ++i) {
     const double b = i == panels ? duration : duration * i / panels;
     double v, phi_middle;
     motion.at(0.5 * (a + b), &v, &phi_middle);
-    const XY local = gaussKronrod(motion, phi_middle, a, b, kToleranceRate * (b - a), kMaxDepth);
+    const Eigen::Vector2d local =
+        gaussKronrod(motion, phi_middle, a, b, kToleranceRate * (b - a), kMaxDepth);
     double c, s;
     cosSin<1>(&phi_middle, std::abs(phi_middle), &c, &s);
-    sum = sum + XY{c * local.x - s * local.y, s * local.x + c * local.y};
+    sum += rotation(c, s) * local;
     a = b;
   }
-  const double c = std::cos(theta0);
-  const double s = std::sin(theta0);
-  return {c * sum.x - s * sum.y, s * sum.x + c * sum.y};
+  return Eigen::Rotation2Dd(theta0) * sum;
 }
 
 // Kahan summation: over a long run the many small increments would otherwise drift by rounding
@@ -356,7 +356,7 @@ void KinematicSimulator::advanceTo(double time) {
     const double duration = end - t;
     const WheelMotion left(piece.left, piece.left_acceleration, left_velocity_, tau);
     const WheelMotion right(piece.right, piece.right_acceleration, right_velocity_, tau);
-    const XY moved =
+    const Eigen::Vector2d moved =
         tau > 0.0
             ? positionIncrement(CentreMotion<true>(left, right, left_ground, right_ground, tread_),
                                 duration, true_pose_.theta)
@@ -365,8 +365,8 @@ void KinematicSimulator::advanceTo(double time) {
     // theta and s are exact: the closed-form joint angles, each computed once.
     const double left_turned = left.angle(duration);
     const double right_turned = right.angle(duration);
-    addCompensated(moved.x, &true_pose_.x, &pose_compensation_.x);
-    addCompensated(moved.y, &true_pose_.y, &pose_compensation_.y);
+    addCompensated(moved.x(), &true_pose_.x, &pose_compensation_.x);
+    addCompensated(moved.y(), &true_pose_.y, &pose_compensation_.y);
     addCompensated((right_ground * right_turned - left_ground * left_turned) / tread_,
                    &true_pose_.theta, &pose_compensation_.theta);
     addCompensated(0.5 * (right_ground * right_turned + left_ground * left_turned), &true_pose_.s,
