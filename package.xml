@@ -44,6 +44,7 @@
   <!-- leg_plan draws its figures with the installed plot_leg_plan.py. -->
   <exec_depend>python3-matplotlib</exec_depend>
 
+  <test_depend>gtest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
 
