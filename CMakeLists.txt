@@ -43,6 +43,13 @@ add_library(yamabico_leg_core
   src/core/kinematic_simulator.cpp
   src/core/transient_profiler.cpp
   src/core/event_locator.cpp
+  src/core/engine/condition_model.cpp
+  src/core/engine/control_commands.cpp
+  src/core/engine/engine_units.cpp
+  src/core/engine/interval_signals.cpp
+  src/core/engine/motion.cpp
+  src/core/engine/period_planner.cpp
+  src/core/engine/reply_log.cpp
   src/core/leg_engine.cpp
 )
 target_include_directories(yamabico_leg_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
@@ -115,6 +122,19 @@ if(CATKIN_ENABLE_TESTING)
     test_paper_examples
     test_leg_engine_properties
   )
+  # The engine's units (test/core/engine/), one test each.
+  set(YAMABICO_ENGINE_TESTS
+    test_condition_model
+    test_control_commands
+    test_interval_signals
+    test_motion
+    test_period_planner
+    test_reply_log
+  )
+  foreach(name ${YAMABICO_ENGINE_TESTS})
+    catkin_add_gtest(${name} test/core/engine/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
+  endforeach()
   foreach(name ${YAMABICO_CORE_TESTS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/${name}.cpp)
       catkin_add_gtest(${name} test/core/${name}.cpp)

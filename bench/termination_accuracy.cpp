@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench_common.h"
+#include "yamabico_leg/core/motion_command.h"
 
 using namespace yamabico_leg;
 using bench::NaiveController;
@@ -110,13 +111,14 @@ Errors measure(const Case& c, double rate, double v) {
     NaiveController::Command command;
     command.quantity = c.quantity;
     command.k = kTarget;
-    if (c.radius == 0.0) {
-      command.right = command.left = v;
-    } else {
-      const double dt = p.halfTread();
-      command.right = (c.radius + dt) / c.radius * v;
-      command.left = (c.radius - dt) / c.radius * v;
-    }
+    core::MotionCommand motion;
+    motion.operation = c.radius == 0.0 ? core::Operation::kGoStraight : core::Operation::kTurn;
+    motion.radius = c.radius;
+    motion.speed = v;
+    const core::WheelTargets targets =
+        core::wheelTargetSpeeds(motion, p.halfTread(), p.max_wheel_speed);
+    command.right = targets.right;
+    command.left = targets.left;
     const std::vector<NaiveController::Termination> t = naive.run({command}, 60.0);
     if (!t.empty()) e.naive = std::abs(t[0].value - kTarget);
   }

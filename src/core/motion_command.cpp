@@ -2,6 +2,7 @@
 // cannot express (SPEC 3.1, 4.6).
 #include "yamabico_leg/core/motion_command.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace yamabico_leg {
@@ -56,6 +57,36 @@ const char* stopVariables(Operation operation) {
 }
 
 }  // namespace
+
+WheelTargets wheelTargetSpeeds(const MotionCommand& command, double half_tread,
+                               double max_wheel_speed) {
+  WheelTargets t;
+  const double v = command.speed;
+  switch (command.operation) {
+    case Operation::kGoStraight:
+      t.requested_right = v;
+      t.requested_left = v;
+      break;
+    case Operation::kTurn:
+      t.requested_right = (command.radius + half_tread) / command.radius * v;
+      t.requested_left = (command.radius - half_tread) / command.radius * v;
+      break;
+    case Operation::kSpin:
+      t.requested_right = v;
+      t.requested_left = -v;
+      break;
+  }
+  t.right = t.requested_right;
+  t.left = t.requested_left;
+  const double top = std::max(std::abs(t.right), std::abs(t.left));
+  if (top > max_wheel_speed) {
+    t.limited = true;
+    t.factor = max_wheel_speed / top;
+    t.right *= t.factor;
+    t.left *= t.factor;
+  }
+  return t;
+}
 
 const char* operationName(Operation operation) {
   switch (operation) {

@@ -18,8 +18,11 @@
 
 namespace yamabico_leg {
 namespace core {
+namespace engine {
+struct EngineUnits;
+}  // namespace engine
 
-// What leg/execute returns (SPEC 5).
+// What leg/execute returns (README, the leg/execute service).
 struct ExecuteResult {
   bool success = false;
   std::string message;         // the error when !success
@@ -49,10 +52,11 @@ class LegEngine {
   LegEngine(const LegEngine&) = delete;
   LegEngine& operator=(const LegEngine&) = delete;
 
-  // A command sequence in the language (SPEC 3). All or nothing: on any error nothing is queued
-  // or executed, an ERROR reply is made and `message` says where and what. Motion commands get
-  // ACCEPTED replies and ids; `get` replies VALUE at once; update writes at once; set, reset,
-  // terminate and cancel take effect at the start of the next tick, in order.
+  // A command sequence in the language (paper 2.1; doc/semantics.md, the command language). All or
+  // nothing: on any error nothing is queued or executed, an ERROR reply is made and `message` says
+  // where and what. Motion commands get ACCEPTED replies and ids; `get` replies VALUE at once;
+  // update writes at once; set, reset, terminate and cancel take effect at the start of the next
+  // tick, in order.
   ExecuteResult execute(std::string_view text);
   ExecuteResult execute(const MotionCommand& command);
   ExecuteResult execute(const ControlCommand& command);
@@ -85,12 +89,11 @@ class LegEngine {
   // and the robot is at rest. Runs a copy of this engine; does not touch this one.
   std::vector<PathSample> predictPath(double horizon, double step) const;
 
-  // Opaque; public only so the implementation's helper functions can name it.
-  struct State;
-
  private:
-  std::unique_ptr<State> state_;
+  // The units (include/yamabico_leg/core/engine/): copied whole by predictPath.
+  std::unique_ptr<engine::EngineUnits> units_;
   WheelInterface* driver_;
+  WheelCommand command_out_;  // reused by tick() (no allocation per tick)
 };
 
 }  // namespace core

@@ -40,6 +40,21 @@ struct MotionCommand {
   std::string describe() const;
 };
 
+// The wheel surface speeds (m/s) a motion command drives at (paper 2.2.1 (1)-(3)): for a turn of
+// radius R at centre speed v, right (R + half_tread) / R v and left (R - half_tread) / R v. When
+// the faster wheel would exceed max_wheel_speed both are scaled by one factor, so the path keeps
+// its shape (README, speed limit).
+struct WheelTargets {
+  double right = 0.0;  // after scaling
+  double left = 0.0;
+  double requested_right = 0.0;  // before scaling
+  double requested_left = 0.0;
+  double factor = 1.0;  // right / requested_right when limited, else 1
+  bool limited = false;
+};
+WheelTargets wheelTargetSpeeds(const MotionCommand& command, double half_tread,
+                               double max_wheel_speed);
+
 // A problem found by checkMotionCommand / checkControlCommand, with the part of the command it is
 // about, so that the parser can point at the offending text.
 struct CommandIssue {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "yamabico_leg/core/leg_variables.h"
@@ -26,12 +27,28 @@ struct Reply {
   std::string tag;          // the motion command's tag
   std::string detail;       // condition that ended it, "terminate", speed limit, error message
   std::string variable;     // VALUE / SIGNAL: the variable or interval ("SS", "SSI")
+  std::optional<Interval> interval;  // SIGNAL, and VALUE of set/reset: `variable` as an enum
   double value = 0.0;
   double time = 0.0;    // s, the instant of the event (inside a control period)
   LegVariables status;  // at that instant
 };
 
 const char* replyKindName(Reply::Kind kind);  // "ACCEPTED", ...
+
+// TERMINATED, CANCELLED and ABORTED: the last reply about a motion command (README, replies).
+bool isFinal(Reply::Kind kind);
+
+// The one place a Reply is built: every reply carries its kind, instant and the status then.
+Reply makeReply(Reply::Kind kind, double time, const LegVariables& status, uint32_t command_id = 0,
+                std::string tag = {}, std::string detail = {});
+// VALUE of get / update ("SS"), of set / reset ("SSI").
+Reply makeValueReply(Variable variable, double value, std::string detail, double time,
+                     const LegVariables& status);
+Reply makeValueReply(Interval interval, double value, std::string detail, double time,
+                     const LegVariables& status);
+// SIGNAL of an interval: `value` is SS (SSI) or DD (DDI) at the instant.
+Reply makeSignalReply(Interval interval, double value, uint32_t command_id, std::string tag,
+                      double time, const LegVariables& status);
 
 }  // namespace core
 }  // namespace yamabico_leg

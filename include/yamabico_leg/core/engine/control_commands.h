@@ -1,0 +1,62 @@
+// The control commands of paper 2.2.2, which bypass the FIFO: `get` and `update` act at once;
+// `set`, `reset`, `terminate` and `cancel` wait for the start of the next tick and act there in
+// order (README, control commands).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "yamabico_leg/core/engine/condition_model.h"
+#include "yamabico_leg/core/leg_variables.h"
+#include "yamabico_leg/core/motion_command.h"
+#include "yamabico_leg/core/path_integration.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+struct EngineUnits;
+
+// An updatable coordinate (paper: <variable 2>) and every field an `update` of it shifts: the
+// pose, the latched reference (so the offset does not jump), the status, and the interval whose
+// signals count along it.
+struct Coordinate {
+  Variable variable;
+  double PathState::*pose;
+  double Latch::*reference;
+  double LegVariables::*status;
+  std::optional<Interval> signal;
+};
+// XX YY DD SS; nothing for the other variables.
+const Coordinate* coordinateOf(Variable variable);
+
+class ControlCommands {
+ public:
+  // `get`: the value now, with its VALUE reply.
+  static double get(EngineUnits& units, Variable variable);
+  // `update` (doc/semantics.md, update): a coordinate correction, not motion. The value is
+  // written; the references, the interval signals and the statuses of planned replies move by
+  // the same delta.
+  static void update(EngineUnits& units, Variable variable, double value);
+
+  // set, reset, terminate, cancel: until the next tick. `next_id`: cancel removes only the
+  // commands accepted before it.
+  void defer(const ControlCommand& command, uint32_t next_id) {
+    deferred_.push_back(Deferred{command, next_id});
+  }
+  bool empty() const { return deferred_.empty(); }
+  // At the tick instant, before planning: applies the deferred commands in order.
+  static void applyDeferred(EngineUnits& units);
+
+ private:
+  struct Deferred {
+    ControlCommand command;
+    uint32_t next_id = 0;
+  };
+  std::vector<Deferred> deferred_;
+};
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

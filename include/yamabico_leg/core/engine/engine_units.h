@@ -1,0 +1,63 @@
+// The units of the leg engine together: what LegEngine (the facade) holds, and what predictPath
+// copies to run ahead. Each unit owns its own state; this aggregate only adds the measurement of
+// the last tick and the status made from it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "yamabico_leg/core/command_fifo.h"
+#include "yamabico_leg/core/engine/control_commands.h"
+#include "yamabico_leg/core/engine/interval_signals.h"
+#include "yamabico_leg/core/engine/motion.h"
+#include "yamabico_leg/core/engine/reply_log.h"
+#include "yamabico_leg/core/leg_parameters.h"
+#include "yamabico_leg/core/leg_variables.h"
+#include "yamabico_leg/core/odometry.h"
+#include "yamabico_leg/core/transient_profiler.h"
+#include "yamabico_leg/core/wheel_interface.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+// The robot as measured at the last tick.
+struct Measurement {
+  bool started = false;  // the first tick has read the driver
+  double time = 0.0;
+  PathState pose;
+  double vr = 0.0;  // m/s, wheel surface speeds
+  double vl = 0.0;
+};
+
+struct EngineUnits {
+  explicit EngineUnits(const LegParameters& p)
+      : parameters(p),
+        odometry(p.tread, p.wheel_radius),
+        profiler(p.acceleration, p.transient),
+        fifo(p.fifo_capacity) {
+    profiler.reset(0.0, 0.0);
+  }
+
+  // The status at `pose` with wheel speeds (vr, vl): offsets from the motion's latch, the
+  // executing command and the waiting ones.
+  LegVariables statusAt(const PathState& pose, double vr, double vl) const;
+  LegVariables measuredStatus() const { return statusAt(measured.pose, measured.vr, measured.vl); }
+
+  LegParameters parameters;
+  Odometry odometry;
+  TransientProfiler profiler;
+  CommandFifo fifo;
+  ExecutingMotion motion;
+  IntervalSignals signals;
+  ReplyLog log;
+  ControlCommands controls;
+  uint32_t next_id = 1;  // of the next accepted motion command
+  Measurement measured;
+  LegVariables status;                // at the last tick, with `update`s applied since
+  std::vector<WheelSegment> written;  // joint-unit profile written for the current period
+};
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

@@ -1,0 +1,61 @@
+// The interval signals of `set (SSI, d)` / `set (DDI, a)` (paper 2.2.2 (3)): a SIGNAL each time SS
+// (or DD) has moved by the interval from the last signal (or from its value at the set), in
+// either direction (doc/semantics.md, interval signals).
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "yamabico_leg/core/engine/condition_model.h"
+#include "yamabico_leg/core/leg_variables.h"
+#include "yamabico_leg/core/path_integration.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+struct IntervalSignal {
+  bool active = false;
+  double interval = 0.0;
+  double reference = 0.0;  // SS (or DD) at the last signal or at the set
+};
+
+// SS for SSI, DD for DDI.
+double signalledValue(Interval interval, const PathState& pose);
+
+class IntervalSignals {
+ public:
+  const IntervalSignal& operator[](Interval interval) const { return now_[index(interval)]; }
+
+  // `set`: signals every `interval` from `pose`'s value on.
+  void set(Interval interval, double every, const PathState& pose);
+  void reset(Interval interval);
+
+  // A threshold crossing located on a piece.
+  struct Crossing {
+    double time = 0.0;
+    double threshold = 0.0;  // reference +- interval
+  };
+  // The first crossing of the interval's next threshold (either side) in [0, h] of the piece.
+  std::optional<Crossing> locate(Interval interval, const ConditionModel& model, double h) const;
+  // The signal at `crossing` was made: the next interval counts from its exact threshold (not
+  // from the value reached), so signals do not drift.
+  void passed(Interval interval, const Crossing& crossing);
+
+  // The references at the tick instant, before the plan of the period moved them: an abort
+  // between ticks returns to them (README, abort).
+  void markTick();
+  void rollback();
+  // `update` of SS (DD) moves the references with the value (a coordinate shift).
+  void shift(Interval interval, double delta);
+
+ private:
+  static std::size_t index(Interval interval) { return interval == Interval::kSSI ? 0 : 1; }
+
+  std::array<IntervalSignal, 2> now_{};
+  std::array<double, 2> tick_reference_{};
+};
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

@@ -1,0 +1,50 @@
+// Plans one control period [t, t + T] piece by piece (constant wheel accelerations on each
+// piece), locating every event (terminating condition, interval signal, `and stop` brake instant)
+// at its exact instant and switching commands there, so the next transient starts at that instant
+// (paper 2.2; doc/semantics.md, terminating conditions). The planning cursor is this object's own:
+// it lives for one call.
+#pragma once
+
+#include <string>
+
+#include "yamabico_leg/core/engine/engine_units.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+class PeriodPlanner {
+ public:
+  // Events at most this far apart are one instant.
+  static constexpr double kSameInstant = 1e-12;
+  // A safety net against a pathological event storm in one period (e.g. SSI = 1e-12 m).
+  static constexpr int kMaxEventsPerPeriod = 100000;
+
+  // A cursor at the measured pose and time of the last tick.
+  explicit PeriodPlanner(EngineUnits& units);
+
+  // Plans [time, time + period]: fills units.written with the wheel profile, moves the motion,
+  // signals and profiler to the period's end and plans the replies of its events. Also sets
+  // units.status to the tick instant's and marks the tick for an abort's rollback.
+  void plan(double period);
+  // Ends the executing command with a reply of `kind` and starts the next one (or idles).
+  void finish(Reply::Kind kind, const std::string& detail);
+
+ private:
+  ConditionModel model() const;
+  LegVariables cursorStatus() const;
+  void start(QueuedCommand queued);
+  // Processes everything that happens at the cursor's instant until nothing more does.
+  void settle(int* budget);
+  void advance(double dt);
+  std::string conditionDetail(const ArmedCondition& armed) const;
+  std::string brakeDetail() const;
+
+  EngineUnits& units_;
+  double time_;
+  PathState pose_;
+};
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

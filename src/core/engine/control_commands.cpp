@@ -1,0 +1,95 @@
+#include "yamabico_leg/core/engine/control_commands.h"
+
+#include "yamabico_leg/core/engine/engine_units.h"
+#include "yamabico_leg/core/engine/period_planner.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+namespace {
+
+constexpr Coordinate kCoordinates[] = {
+    {Variable::kXX, &PathState::x, &Latch::x0, &LegVariables::xx, std::nullopt},
+    {Variable::kYY, &PathState::y, &Latch::y0, &LegVariables::yy, std::nullopt},
+    {Variable::kDD, &PathState::theta, &Latch::d0, &LegVariables::dd, Interval::kDDI},
+    {Variable::kSS, &PathState::s, &Latch::s0, &LegVariables::ss, Interval::kSSI},
+};
+
+}  // namespace
+
+const Coordinate* coordinateOf(Variable variable) {
+  for (const Coordinate& c : kCoordinates) {
+    if (c.variable == variable) return &c;
+  }
+  return nullptr;
+}
+
+double ControlCommands::get(EngineUnits& units, Variable variable) {
+  const double value = units.status.value(variable);
+  units.log.post(makeValueReply(variable, value, "get", units.measured.time, units.status));
+  return value;
+}
+
+void ControlCommands::update(EngineUnits& units, Variable variable, double value) {
+  const Coordinate* c = coordinateOf(variable);
+  if (c == nullptr) return;  // validateControlCommand admits only XX YY DD SS
+  const double delta = value - units.status.*c->status;
+  // The value itself is written (not old + delta, which rounds).
+  units.measured.pose.*c->pose = value;
+  units.status.*c->status = value;
+  units.motion.shiftLatch(c->reference, delta);
+  if (c->signal) units.signals.shift(*c->signal, delta);
+  units.log.shiftPending([&](Reply& planned) {
+    planned.status.*c->status += delta;
+    if (planned.kind == Reply::Kind::kSignal && c->signal && planned.interval == c->signal) {
+      planned.value += delta;
+    }
+  });
+  units.log.post(makeValueReply(variable, value, "update", units.measured.time, units.status));
+}
+
+void ControlCommands::applyDeferred(EngineUnits& units) {
+  std::vector<Deferred> deferred;
+  deferred.swap(units.controls.deferred_);
+  const double now = units.measured.time;
+  for (const Deferred& d : deferred) {
+    // Each reply carries the status of its instant, after what the previous commands did.
+    units.status = units.measuredStatus();
+    const LegVariables& status = units.status;
+    const ControlCommand& c = d.command;
+    switch (c.kind) {
+      case ControlCommand::Kind::kSet:
+        units.signals.set(c.interval, c.value, units.measured.pose);
+        units.log.post(makeValueReply(c.interval, c.value, "set", now, status));
+        break;
+      case ControlCommand::Kind::kReset:
+        units.signals.reset(c.interval);
+        units.log.post(makeValueReply(c.interval, 0.0, "reset", now, status));
+        break;
+      case ControlCommand::Kind::kTerminate: {
+        const bool executing = units.motion.executing();
+        units.log.post(
+            makeReply(Reply::Kind::kAccepted, now, status, 0, {},
+                      executing ? "terminate" : "terminate: no motion command executing"));
+        if (executing) {
+          PeriodPlanner(units).finish(Reply::Kind::kTerminated, "terminate");
+          units.log.release(now);
+        }
+        break;
+      }
+      case ControlCommand::Kind::kCancel:
+        units.log.post(makeReply(Reply::Kind::kAccepted, now, status, 0, {}, "cancel"));
+        for (QueuedCommand& q : units.fifo.removeBefore(d.next_id)) {
+          units.log.post(
+              makeReply(Reply::Kind::kCancelled, now, status, q.id, q.command.tag, "cancel"));
+        }
+        break;
+      default:
+        break;
+    }
+  }
+}
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

@@ -1,0 +1,54 @@
+#include "yamabico_leg/core/engine/interval_signals.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+double signalledValue(Interval interval, const PathState& pose) {
+  return interval == Interval::kSSI ? pose.s : pose.theta;
+}
+
+void IntervalSignals::set(Interval interval, double every, const PathState& pose) {
+  IntervalSignal& signal = now_[index(interval)];
+  signal.active = true;
+  signal.interval = every;
+  signal.reference = signalledValue(interval, pose);
+}
+
+void IntervalSignals::reset(Interval interval) { now_[index(interval)].active = false; }
+
+std::optional<IntervalSignals::Crossing> IntervalSignals::locate(Interval interval,
+                                                                 const ConditionModel& model,
+                                                                 double h) const {
+  const IntervalSignal& signal = now_[index(interval)];
+  if (!signal.active) return std::nullopt;
+  const Quadratic q = interval == Interval::kSSI ? model.arcLength() : model.heading();
+  std::optional<Crossing> best;
+  for (int side : {+1, -1}) {
+    const double k = signal.reference + side * signal.interval;
+    const std::optional<double> t = firstReach(q, k, side, h);
+    if (t && (!best || *t < best->time)) best = Crossing{*t, k};
+  }
+  return best;
+}
+
+void IntervalSignals::passed(Interval interval, const Crossing& crossing) {
+  now_[index(interval)].reference = crossing.threshold;
+}
+
+void IntervalSignals::markTick() {
+  for (std::size_t i = 0; i < now_.size(); ++i) tick_reference_[i] = now_[i].reference;
+}
+
+void IntervalSignals::rollback() {
+  for (std::size_t i = 0; i < now_.size(); ++i) now_[i].reference = tick_reference_[i];
+}
+
+void IntervalSignals::shift(Interval interval, double delta) {
+  now_[index(interval)].reference += delta;
+  tick_reference_[index(interval)] += delta;
+}
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg

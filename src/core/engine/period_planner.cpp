@@ -1,0 +1,182 @@
+#include "yamabico_leg/core/engine/period_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+namespace {
+
+std::string shortNumber(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
+  return buffer;
+}
+
+}  // namespace
+
+PeriodPlanner::PeriodPlanner(EngineUnits& units)
+    : units_(units), time_(units.measured.time), pose_(units.measured.pose) {}
+
+ConditionModel PeriodPlanner::model() const {
+  return ConditionModel(units_.profiler.piece(), pose_, units_.profiler.constantSpeed(),
+                        units_.parameters);
+}
+
+LegVariables PeriodPlanner::cursorStatus() const {
+  return units_.statusAt(pose_, units_.profiler.right(), units_.profiler.left());
+}
+
+void PeriodPlanner::start(QueuedCommand queued) {
+  ExecutingMotion& motion = units_.motion;
+  const std::string note = motion.start(std::move(queued), pose_, &units_.profiler,
+                                        units_.parameters, units_.log.quiet());
+  const PathSample sample{time_,
+                          pose_.x,
+                          pose_.y,
+                          pose_.theta,
+                          units_.profiler.right(),
+                          units_.profiler.left(),
+                          motion.id(),
+                          !units_.profiler.constantSpeed(),
+                          true};
+  units_.log.plan(
+      makeReply(Reply::Kind::kStarted, time_, cursorStatus(), motion.id(), motion.tag(), note),
+      sample);
+}
+
+void PeriodPlanner::finish(Reply::Kind kind, const std::string& detail) {
+  ExecutingMotion& motion = units_.motion;
+  if (motion.executing()) {
+    units_.log.plan(makeReply(kind, time_, cursorStatus(), motion.id(), motion.tag(), detail));
+  }
+  if (!units_.fifo.empty()) {
+    start(units_.fifo.pop());
+  } else if (motion.executing()) {
+    motion.idle(&units_.profiler);
+  }
+}
+
+std::string PeriodPlanner::conditionDetail(const ArmedCondition& armed) const {
+  return units_.log.quiet() ? std::string() : armed.condition.describe();
+}
+
+// The TERMINATED detail of an `and stop` command at rest, with its miss when the braking distance
+// was longer than the way left.
+std::string PeriodPlanner::brakeDetail() const {
+  const ExecutingMotion& motion = units_.motion;
+  const ArmedCondition& armed = motion.stopCondition();
+  std::string detail = conditionDetail(armed);
+  if (units_.log.quiet()) return detail;
+  const double miss =
+      model().value(armed.condition, motion.latch(), motion.spin()) - armed.condition.value;
+  if (std::abs(miss) > kArmTolerance) {
+    detail += " (and stop: at rest " + shortNumber(std::abs(miss)) +
+              (armed.side * miss > 0 ? " past" : " short of") +
+              " the target: the braking distance at acceleration " +
+              shortNumber(units_.parameters.acceleration) + " was longer than the way left)";
+  }
+  return detail;
+}
+
+void PeriodPlanner::settle(int* budget) {
+  ExecutingMotion& motion = units_.motion;
+  while ((*budget)-- > 0) {
+    if (!motion.executing()) {
+      if (units_.fifo.empty()) return;
+      start(units_.fifo.pop());
+      continue;
+    }
+    if (motion.brakeDone(units_.profiler)) {
+      finish(Reply::Kind::kTerminated, brakeDetail());
+      continue;
+    }
+    const ConditionModel here = model();
+    if (const std::optional<std::size_t> i = motion.satisfiedNow(here)) {
+      finish(Reply::Kind::kTerminated, conditionDetail(motion.armed()[*i]));
+      continue;
+    }
+    const std::optional<double> t = motion.brakeInstant(here, 0.0);
+    if (t && *t == 0.0) {
+      motion.beginBrake(&units_.profiler);
+      continue;
+    }
+    return;
+  }
+}
+
+void PeriodPlanner::advance(double dt) {
+  if (dt <= 0.0) return;
+  const double r = units_.parameters.wheel_radius;
+  const TransientProfiler& profiler = units_.profiler;
+  WheelSegment segment;
+  segment.start = time_;
+  segment.duration = dt;
+  segment.right_velocity = profiler.right() / r;
+  segment.left_velocity = profiler.left() / r;
+  segment.right_acceleration = profiler.rightAcceleration() / r;
+  segment.left_acceleration = profiler.leftAcceleration() / r;
+  units_.written.push_back(segment);
+  pose_ = advancePath(pose_, profiler.piece(), units_.parameters.tread, dt);
+  units_.profiler.advance(dt);
+  time_ += dt;
+}
+
+void PeriodPlanner::plan(double period) {
+  ExecutingMotion& motion = units_.motion;
+  IntervalSignals& signals = units_.signals;
+  const double end = time_ + period;
+  units_.written.clear();
+  int budget = kMaxEventsPerPeriod;
+  settle(&budget);
+  // The status of the tick instant, before later commands of the period latch anything.
+  units_.status = units_.measuredStatus();
+  motion.markTick();
+  signals.markTick();
+  while (time_ < end && budget-- > 0) {
+    const double h = std::min(end - time_, units_.profiler.timeToBreakpoint());
+    // The earliest event of each kind on this piece; each search stops at the earliest so far.
+    const ConditionModel piece = model();
+    const std::optional<ExecutingMotion::Reached> condition = motion.firstReached(piece, h);
+    double te = condition ? condition->time : h;
+    const std::optional<IntervalSignals::Crossing> ssi = signals.locate(Interval::kSSI, piece, te);
+    if (ssi) te = std::min(te, ssi->time);
+    const std::optional<IntervalSignals::Crossing> ddi = signals.locate(Interval::kDDI, piece, te);
+    if (ddi) te = std::min(te, ddi->time);
+    const std::optional<double> brake = motion.brakeInstant(piece, te);
+    if (brake) te = std::min(te, *brake);
+
+    const double piece_start = time_;
+    if (time_ + te >= end - kSameInstant * period) {
+      advance(end - time_);
+      time_ = end;
+    } else {
+      advance(te);
+    }
+    // Handle what was located at this instant, trusting the locator (re-testing the condition
+    // at the new state could disagree by rounding and stall). Signals first: an instant may
+    // carry both a signal and a termination.
+    const double now = time_ - piece_start;
+    auto here = [&](double t) { return t <= now + kSameInstant * period; };
+    auto signalIfHere = [&](Interval interval, const std::optional<IntervalSignals::Crossing>& c) {
+      if (!c || !here(c->time)) return;
+      signals.passed(interval, *c);
+      units_.log.plan(makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
+                                      motion.tag(), time_, cursorStatus()));
+    };
+    signalIfHere(Interval::kSSI, ssi);
+    signalIfHere(Interval::kDDI, ddi);
+    if (condition && here(condition->time)) {
+      finish(Reply::Kind::kTerminated, conditionDetail(motion.armed()[condition->index]));
+    } else if (brake && here(*brake)) {
+      motion.beginBrake(&units_.profiler);
+    }
+    settle(&budget);
+  }
+}
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg
