@@ -1,9 +1,9 @@
-// Invariants of the leg engine (SPEC 3.1, 4, 4.9), checked from the outside: from the reply
-// stream, the engine's status at each tick, the set-points written to the driver and the
-// simulator's true wheel motion. Every expectation is computed here from the SPEC and the paper's
-// kinematics, never by calling the code under test (the commands are read back from the ACCEPTED
-// reply's text with a parser of this file). Shared by test_leg_engine_properties.cpp and the
-// libFuzzer target fuzz/fuzz_leg_engine.cpp; header-only, gtest-free.
+// Invariants of the leg engine (doc/semantics.md 3.1, 4, 4.9), checked from the outside: from the
+// reply stream, the engine's status at each tick, the set-points written to the driver and the
+// simulator's true wheel motion. Every expectation is computed here from doc/semantics.md and the
+// paper's kinematics, never by calling the code under test (the commands are read back from the
+// ACCEPTED reply's text with a parser of this file). Shared by test_leg_engine_properties.cpp and
+// the libFuzzer target fuzz/fuzz_leg_engine.cpp; header-only, gtest-free.
 //
 // Use: wrap the simulator in a CheckingDriver, give it to the engine, and tell the checker about
 // each call: beginTick(t) / afterTick(...) around engine.tick(t), afterExecute(...) after
@@ -34,7 +34,7 @@ namespace yamabico_leg {
 namespace core {
 namespace invariants {
 
-// SPEC 4.4: the value at a terminating instant equals k to 1e-9 (ideal simulator).
+// doc/semantics.md 4.4: the value at a terminating instant equals k to 1e-9 (ideal simulator).
 constexpr double kValueTolerance = 1e-9;
 // Wheel speeds: the limit may be met to rounding only.
 constexpr double kSpeedTolerance = 1e-9;
@@ -247,14 +247,16 @@ inline bool sameMotion(const MotionSpec& a, const MotionSpec& b, std::string* wh
   return true;
 }
 
-// Wheel target speeds (paper 2.2.1 (1)-(3)) scaled by one factor to the limit (SPEC 4.2).
+// Wheel target speeds (paper 2.2.1 (1)-(3)) scaled by one factor to the limit (README, speed
+// limit). Deliberately not core::wheelTargetSpeeds: this is the independent oracle the engine's
+// targets are checked against, re-derived here from the paper's formulas.
 inline void targets(const MotionSpec& m, const LegParameters& p, double* rts, double* lts,
                     double* top) {
-  const double dt = 0.5 * p.tread;
+  const double half_tread = 0.5 * p.tread;
   const double v = m.speed;
   if (m.operation == "turn") {
-    *rts = (m.radius + dt) / m.radius * v;
-    *lts = (m.radius - dt) / m.radius * v;
+    *rts = (m.radius + half_tread) / m.radius * v;
+    *lts = (m.radius - half_tread) / m.radius * v;
   } else if (m.operation == "spin") {
     *rts = v;
     *lts = -v;
@@ -270,8 +272,8 @@ inline void targets(const MotionSpec& m, const LegParameters& p, double* rts, do
   }
 }
 
-// The value a condition looks at (SPEC 4.4: `speed` is the centre speed, the right wheel's for
-// spin).
+// The value a condition looks at (doc/semantics.md 4.4: `speed` is the centre speed, the right
+// wheel's for spin).
 inline double conditionValue(const ConditionSpec& c, const MotionSpec& m, const LegVariables& s) {
   if (c.kind == ConditionSpec::kSpeed) return m.operation == "spin" ? s.vr : 0.5 * (s.vr + s.vl);
   return *field(s, c.variable);
@@ -724,8 +726,8 @@ class Checker {
 
   bool validId(uint32_t id) const { return id >= 1 && id <= commands_.size(); }
 
-  // SPEC 2: the offsets are against the references latched at the start of the most recent
-  // command (as the STARTED replies tell) that affects them; update moves both.
+  // doc/semantics.md 2: the offsets are against the references latched at the start of the most
+  // recent command (as the STARTED replies tell) that affects them; update moves both.
   void checkOffsets(const LegVariables& s, const std::string& what) {
     const double parts[4][3] = {{s.xxo, s.xx, latch_[0]},
                                 {s.yyo, s.yy, latch_[1]},
@@ -771,8 +773,8 @@ class Checker {
     expected_start_.reset();
   }
 
-  // A condition's side (SPEC 4.4) from the value at the start: +1 reach >= k, -1 reach <= k, 0
-  // satisfied at once.
+  // A condition's side (doc/semantics.md 4.4) from the value at the start: +1 reach >= k, -1 reach
+  // <= k, 0 satisfied at once.
   static int sideOf(double v0, double k) {
     if (std::abs(v0 - k) <= kValueTolerance) return 0;
     return v0 < k ? +1 : -1;
@@ -842,8 +844,8 @@ class Checker {
     }
   }
 
-  // `and stop` (SPEC 4.6, doc/semantics.md): the braking never exceeds `acceleration`, so a
-  // command that starts inside its braking distance brakes at once and comes to rest past its
+  // `and stop` (doc/semantics.md 4.6, doc/semantics.md): the braking never exceeds `acceleration`,
+  // so a command that starts inside its braking distance brakes at once and comes to rest past its
   // target. By how much follows from the wheel speeds at its start (paper 2.2.1 (4): uniform
   // deceleration; synchronized: both wheels to rest together, the faster at `acceleration`;
   // independent: each at `acceleration`). 0 when it can stop on the target.
@@ -951,7 +953,7 @@ class Checker {
                                          " from the start value " + num(v0));
       }
     }
-    // `and stop` (SPEC 4.6) ends at rest, unless satisfied at its start.
+    // `and stop` (doc/semantics.md 4.6) ends at rest, unless satisfied at its start.
     if (m.stop && r.time > c.start_time && !jumped &&
         (std::abs(r.status.vr) > kSpeedTolerance || std::abs(r.status.vl) > kSpeedTolerance)) {
       fail("terminated-condition", who + ": 'and stop' ended while moving");
@@ -960,8 +962,9 @@ class Checker {
 
   void processReply(const Reply& r) {
     const auto what = [&r] { return replyText(r); };
-    // The status of a reply is the leg status at its instant (SPEC 5): the command it names as
-    // executing is the reply's own for STARTED and final replies, else the one executing then.
+    // The status of a reply is the leg status at its instant (doc/semantics.md 5): the command it
+    // names as executing is the reply's own for STARTED and final replies, else the one executing
+    // then.
     const bool own = r.kind == Reply::Kind::kStarted || r.kind == Reply::Kind::kTerminated ||
                      r.kind == Reply::Kind::kAborted;
     const uint32_t executing_then = own ? r.command_id : executing_;
@@ -1038,7 +1041,7 @@ class Checker {
         c.started = true;
         c.start_time = r.time;
         c.start_status = r.status;
-        if (c.spec) {  // the references this command latches (SPEC 2)
+        if (c.spec) {  // the references this command latches (doc/semantics.md 2)
           const std::string& op = c.spec->operation;
           if (op != "spin") {
             latch_[0] = r.status.xx;
@@ -1103,7 +1106,8 @@ class Checker {
         } else {
           checkTerminated(r, c);
         }
-        // A condition satisfied at the start ends the command at that instant (SPEC 4.4).
+        // A condition satisfied at the start ends the command at that instant
+        // (doc/semantics.md 4.4).
         if (c.spec && c.started && r.time > c.start_time + kTimeTolerance) {
           for (const ConditionSpec& cond : c.spec->until) {
             bool at_once = false;
@@ -1178,11 +1182,6 @@ class Checker {
     }
   }
 
-  static bool isFinal(Reply::Kind k) {
-    return k == Reply::Kind::kTerminated || k == Reply::Kind::kCancelled ||
-           k == Reply::Kind::kAborted;
-  }
-
   void popDeferred(const std::string& kind, uint32_t* ids_before) {
     *ids_before = 0;
     if (expected_deferred_.empty()) return;
@@ -1249,7 +1248,7 @@ class Checker {
                                  ", not the value written: " + what());
       }
       const double delta = r.value - *before;
-      // SPEC 2: a coordinate correction; the offsets do not jump.
+      // doc/semantics.md 2: a coordinate correction; the offsets do not jump.
       const std::string offset = r.variable + "O";
       const double o0 = *field(update_prev_, offset), o1 = *field(r.status, offset);
       if (std::abs(o1 - o0) > tolerance(o0, o1) + 1e-15 * std::abs(delta)) {

@@ -1,4 +1,4 @@
-// Unit tests of the leg engine against SPEC section 4 (paper 2.2), run on the ideal kinematic
+// Unit tests of the leg engine against doc/semantics.md 4 (paper 2.2), run on the ideal kinematic
 // simulator. Every expected value is derived by hand in the test from closed-form kinematics,
 // written out in the comments; nothing is computed by calling the code under test.
 //
@@ -31,7 +31,7 @@ namespace core {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kExact = 1e-9;  // SPEC: terminating values exact to 1e-9
+constexpr double kExact = 1e-9;  // doc/semantics.md 4.4: terminating values exact to 1e-9
 constexpr double kPose = 1e-6;   // issue 2: poses to 1e-6
 constexpr double kA = 0.5;       // m/s^2, default acceleration
 constexpr double kTread = 0.36;  // m
@@ -171,7 +171,7 @@ class LegEngineTest : public ::testing::Test {
 };
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.4: the side-of-start rule (paper Fig. 5).
+// doc/semantics.md 4.4: the side-of-start rule (paper Fig. 5).
 
 TEST_F(LegEngineTest, RightTurnAfterLeftTurnEndsAtDdoMinusDNotAtOnce) {
   run("turn with 0.5 in 0.3 until DDO = pi/2\n"
@@ -207,7 +207,7 @@ TEST_F(LegEngineTest, RightTurnAfterLeftTurnEndsAtDdoMinusDNotAtOnce) {
   EXPECT_LE(max_ddo, 0.0648 + kExact);
 }
 
-// SPEC 4.4: a target the motion never reaches keeps the command running.
+// doc/semantics.md 4.4: a target the motion never reaches keeps the command running.
 TEST_F(LegEngineTest, TargetNeverReachedKeepsCommandRunning) {
   // SSO starts at 0 > -1, so it is satisfied only when SSO <= -1; moving forward it never is.
   build();
@@ -229,7 +229,7 @@ TEST_F(LegEngineTest, TargetNeverReachedKeepsCommandRunning) {
   EXPECT_NEAR(engine_->status().ddo, 2.0 * 0.2 / kTread * 4.8, kExact);
 }
 
-// SPEC 3 / 4.4: several `until`s, the first satisfied ends the command and is named.
+// doc/semantics.md 3 / 4.4: several `until`s, the first satisfied ends the command and is named.
 TEST_F(LegEngineTest, FirstSatisfiedOfSeveralUntilsEndsAndIsNamedInDetail) {
   // gostraight in 0.5 from rest: v(t) = 0.5 t, SS(t) = 0.25 t^2. speed = 0.5 at t = 1 (SS 0.25),
   // before SSO = 1 (which would need t = 2.5).
@@ -251,7 +251,8 @@ TEST_F(LegEngineTest, FirstSatisfiedOfSeveralUntilsEndsAndIsNamedInDetail) {
   EXPECT_FALSE(contains(lower(end.detail), "speed")) << end.detail;
 }
 
-// SPEC 4.4: |v0 - k| <= 1e-9 is satisfied at once; just beyond it the side rule applies.
+// doc/semantics.md 4.4: |v0 - k| <= 1e-9 is satisfied at once; just beyond it the side rule
+// applies.
 TEST_F(LegEngineTest, ConditionWithin1e9OfStartValueIsSatisfiedAtOnce) {
   // Command 1 ends at t1 = 0.6 + (0.5 - 0.09) / 0.3; command 2 (SSO = 5e-10, SSO starts at 0) at
   // once, at t1; command 3 keeps 0.3 m/s (no transient) and ends 0.2 / 0.3 s later.
@@ -283,7 +284,7 @@ TEST_F(LegEngineTest, ConditionWithin1e9OfStartValueIsSatisfiedAtOnce) {
   EXPECT_EQ(engine_->status().command_id, 1u);
 }
 
-// SPEC 2 / 4.4: CNS holds when both wheels are at their targets.
+// doc/semantics.md 2 / 4.4: CNS holds when both wheels are at their targets.
 TEST_F(LegEngineTest, CnsEndsAtEndOfTransient) {
   // gostraight in 0.4 from rest: T = 0.4 / 0.5 = 0.8 s, SS = 0.4 / 2 * 0.8 = 0.16. The second
   // command keeps the speed: CNS already holds, it ends at once.
@@ -306,7 +307,7 @@ TEST_F(LegEngineTest, CnsEndsAtEndOfTransient) {
   EXPECT_NEAR(turn_end.status.vl, kTurnLts, kExact);
 }
 
-// SPEC 2 / 4.4: STR after a turn ends when |VR - VL| <= 1e-9.
+// doc/semantics.md 2 / 4.4: STR after a turn ends when |VR - VL| <= 1e-9.
 TEST_F(LegEngineTest, StrAfterTurnEndsWhenWheelSpeedsAreEqual) {
   // Turn until DDO = 1: t1 = 0.816 + (1 - 0.2448) / 0.6. Then gostraight in 0.3: 0.408 -> 0.3 and
   // 0.192 -> 0.3, both change by 0.108: T = 0.216 s, VR - VL = 0.216 - tau, which is <= 1e-9 at
@@ -329,7 +330,7 @@ TEST_F(LegEngineTest, StrAfterTurnEndsWhenWheelSpeedsAreEqual) {
   EXPECT_NEAR(one(Kind::kTerminated, 2).time, t, kExact);
 }
 
-// SPEC 3 / 4.4: `speed = k` is the centre speed, the right wheel speed for spin.
+// doc/semantics.md 3 / 4.4: `speed = k` is the centre speed, the right wheel speed for spin.
 TEST_F(LegEngineTest, SpeedConditionIsCentreSpeedAndRightWheelSpeedForSpin) {
   // gostraight in 0.4: v = 0.5 t reaches 0.2 at t = 0.4; SS = 0.25 * 0.16 = 0.04.
   run("gostraight in 0.4 until speed = 0.2");
@@ -362,7 +363,7 @@ TEST_F(LegEngineTest, SpeedConditionIsCentreSpeedAndRightWheelSpeedForSpin) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.5: terminate and cancel.
+// doc/semantics.md 4.5: terminate and cancel.
 
 TEST_F(LegEngineTest, TerminateEndsExecutingCommandAndNextStarts) {
   build();
@@ -432,7 +433,7 @@ TEST_F(LegEngineTest, CancelInSameTextDoesNotCancelCommandQueuedAfterIt) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.7: interval signals.
+// doc/semantics.md 4.7: interval signals.
 
 TEST_F(LegEngineTest, DistanceSignalsEveryQuarterMetreExactlyAndResetStopsThem) {
   // gostraight in 0.5 until SSO = 1 and stop: accelerates 1 s (0.25 m), cruises 0.5 m (1 s), brakes
@@ -486,7 +487,7 @@ TEST_F(LegEngineTest, DirectionSignalsDuringSpinAtEachInterval) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 2 / 4.8: get and update.
+// doc/semantics.md 2 / 4.8: get and update.
 
 TEST_F(LegEngineTest, UpdateMovesVariableButNotItsOffsetAndGetReturnsValues) {
   build();
@@ -535,7 +536,7 @@ TEST_F(LegEngineTest, UpdateMovesVariableButNotItsOffsetAndGetReturnsValues) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.2: speed limit.
+// doc/semantics.md 4.2: speed limit.
 
 TEST_F(LegEngineTest, SpeedLimitScalesBothTargetsByOneFactor) {
   // turn with 0.3 in 0.9: rts = 0.48 / 0.3 * 0.9 = 1.44, lts = 0.12 / 0.3 * 0.9 = 0.36 (ratio 4).
@@ -564,7 +565,7 @@ TEST_F(LegEngineTest, SpeedLimitScalesBothTargetsByOneFactor) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.3: both transient modes.
+// doc/semantics.md 4.3: both transient modes.
 
 TEST_F(LegEngineTest, SynchronizedTransientWheelsArriveTogether) {
   // turn with 0.5 in 0.3 from rest: VR = 0.5 t, VL = 0.192 / 0.816 t, both arrive at 0.816 s.
@@ -608,7 +609,7 @@ TEST_F(LegEngineTest, IndependentTransientWheelsArriveApart) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.6: `and stop`.
+// doc/semantics.md 4.6: `and stop`.
 
 TEST_F(LegEngineTest, AndStopGostraightRestsExactlyAtTarget) {
   // 0.4 m/s: 0.8 s and 0.16 m each to accelerate and to brake; 1.5 - 0.32 = 1.18 m at 0.4 m/s.
@@ -701,7 +702,8 @@ TEST_F(LegEngineTest, AndStopTurnRestsExactlyAtTarget) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 2: offsets latched per command kind (gostraight XX YY SS, turn XX YY DD SS, spin DD).
+// doc/semantics.md 2: offsets latched per command kind (gostraight XX YY SS, turn XX YY DD SS, spin
+// DD).
 
 TEST_F(LegEngineTest, OffsetsAreLatchedPerCommandKind) {
   run("gostraight in 0.3 until SSO = 0.5\n"  // 1
@@ -767,7 +769,7 @@ TEST_F(LegEngineTest, OffsetsAreLatchedPerCommandKind) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.9: every accepted command gets exactly one final reply; ids increase from 1.
+// doc/semantics.md 4.9: every accepted command gets exactly one final reply; ids increase from 1.
 
 TEST_F(LegEngineTest, EveryAcceptedCommandGetsExactlyOneFinalReply) {
   build();
@@ -812,7 +814,7 @@ TEST_F(LegEngineTest, EveryAcceptedCommandGetsExactlyOneFinalReply) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 3.1: rejected texts.
+// doc/semantics.md 3.1: rejected texts.
 
 TEST_F(LegEngineTest, FifoOverflowRejectsWholeTextWithLineColumn) {
   params_.fifo_capacity = 3;
@@ -872,7 +874,7 @@ TEST_F(LegEngineTest, TextWithSyntaxErrorInThirdLineRunsNothing) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// SPEC 4.9: abort on a driver fault.
+// doc/semantics.md 4.9: abort on a driver fault.
 
 TEST_F(LegEngineTest, DriverFaultAbortsRunningCancelsWaitingAndZeroesSetPoints) {
   build();

@@ -33,7 +33,7 @@ struct MotionCommand {
   double radius = 0.0;  // m, turn only; > 0 steers left
   double speed = 0.0;   // m/s: centre speed (gostraight, turn), right wheel speed (spin)
   std::vector<TerminatingCondition> until;  // ends at the first satisfied; empty: never ends
-  bool stop = false;                        // extension "and stop" (SPEC 4.6)
+  bool stop = false;                        // extension "and stop" (doc/semantics.md 4.6)
   std::string tag;                          // sender's label, echoed in every reply about it
 
   // Text in the language, e.g. "turn with 0.5 in 0.3 until DDO = 0.785398 and stop".
@@ -72,8 +72,8 @@ struct CommandIssue {
   std::string expected;       // what would have been accepted: "a non-zero radius"
 };
 
-// Checks what the grammar cannot: finite numbers, turn radius != 0, `and stop` allowed (SPEC 3.1,
-// 4.6). Returns an error message, or nothing when the command is valid.
+// Checks what the grammar cannot: finite numbers, turn radius != 0, `and stop` allowed
+// (doc/semantics.md 3.1, 4.6). Returns an error message, or nothing when the command is valid.
 std::optional<std::string> validateMotionCommand(const MotionCommand& command);
 // The same check, telling which part is wrong. validateMotionCommand returns its message.
 std::optional<CommandIssue> checkMotionCommand(const MotionCommand& command);
