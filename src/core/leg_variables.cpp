@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <iterator>
 #include <locale>
 #include <sstream>
 
@@ -21,47 +22,58 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
   return true;
 }
 
+// The variable list, written once: in the order of the enum, with each variable's name, its
+// field of the status and its physical kind.
+struct VariableEntry {
+  Variable variable;
+  const char* name;
+  double LegVariables::*field;
+  Quantity quantity;
+};
+constexpr VariableEntry kVariables[] = {
+    {Variable::kXX, "XX", &LegVariables::xx, Quantity::kLength},
+    {Variable::kYY, "YY", &LegVariables::yy, Quantity::kLength},
+    {Variable::kDD, "DD", &LegVariables::dd, Quantity::kAngle},
+    {Variable::kSS, "SS", &LegVariables::ss, Quantity::kLength},
+    {Variable::kXXO, "XXO", &LegVariables::xxo, Quantity::kLength},
+    {Variable::kYYO, "YYO", &LegVariables::yyo, Quantity::kLength},
+    {Variable::kDDO, "DDO", &LegVariables::ddo, Quantity::kAngle},
+    {Variable::kSSO, "SSO", &LegVariables::sso, Quantity::kLength},
+    {Variable::kVR, "VR", &LegVariables::vr, Quantity::kSpeed},
+    {Variable::kVL, "VL", &LegVariables::vl, Quantity::kSpeed},
+};
+
+constexpr bool inEnumOrder() {
+  for (std::size_t i = 0; i < std::size(kVariables); ++i) {
+    if (static_cast<std::size_t>(kVariables[i].variable) != i) return false;
+  }
+  return true;
+}
+static_assert(inEnumOrder(), "kVariables is indexed by the Variable enum");
+
+const VariableEntry* entryOf(Variable variable) {
+  const auto i = static_cast<std::size_t>(variable);
+  return i < std::size(kVariables) ? &kVariables[i] : nullptr;
+}
+
+// The paper's digit-zero spellings of the offsets (2.1 (5) writes "XX0 | YY0 | DDO | SSO", and
+// its examples "SS0").
 struct VariableSpelling {
   const char* name;
   Variable variable;
 };
-
-// Canonical names first; then the paper's digit-zero spellings of the offsets (2.1 (5) writes
-// "XX0 | YY0 | DDO | SSO", and its examples "SS0").
-constexpr VariableSpelling kVariableSpellings[] = {
-    {"XX", Variable::kXX},   {"YY", Variable::kYY},   {"DD", Variable::kDD},
-    {"SS", Variable::kSS},   {"XXO", Variable::kXXO}, {"YYO", Variable::kYYO},
-    {"DDO", Variable::kDDO}, {"SSO", Variable::kSSO}, {"VR", Variable::kVR},
-    {"VL", Variable::kVL},   {"XX0", Variable::kXXO}, {"YY0", Variable::kYYO},
-    {"DD0", Variable::kDDO}, {"SS0", Variable::kSSO},
+constexpr VariableSpelling kDigitZeroSpellings[] = {
+    {"XX0", Variable::kXXO},
+    {"YY0", Variable::kYYO},
+    {"DD0", Variable::kDDO},
+    {"SS0", Variable::kSSO},
 };
 
 }  // namespace
 
 const char* variableName(Variable variable) {
-  switch (variable) {
-    case Variable::kXX:
-      return "XX";
-    case Variable::kYY:
-      return "YY";
-    case Variable::kDD:
-      return "DD";
-    case Variable::kSS:
-      return "SS";
-    case Variable::kXXO:
-      return "XXO";
-    case Variable::kYYO:
-      return "YYO";
-    case Variable::kDDO:
-      return "DDO";
-    case Variable::kSSO:
-      return "SSO";
-    case Variable::kVR:
-      return "VR";
-    case Variable::kVL:
-      return "VL";
-  }
-  return "?";
+  const VariableEntry* e = entryOf(variable);
+  return e ? e->name : "?";
 }
 
 const char* intervalName(Interval interval) {
@@ -87,7 +99,10 @@ const char* quantityName(Quantity quantity) {
 }
 
 std::optional<Variable> variableFromName(std::string_view name) {
-  for (const auto& spelling : kVariableSpellings) {
+  for (const VariableEntry& e : kVariables) {
+    if (equalsIgnoreCase(name, e.name)) return e.variable;
+  }
+  for (const VariableSpelling& spelling : kDigitZeroSpellings) {
     if (equalsIgnoreCase(name, spelling.name)) return spelling.variable;
   }
   return std::nullopt;
@@ -107,16 +122,8 @@ bool isUpdatable(Variable variable) {
 }
 
 Quantity quantityOf(Variable variable) {
-  switch (variable) {
-    case Variable::kDD:
-    case Variable::kDDO:
-      return Quantity::kAngle;
-    case Variable::kVR:
-    case Variable::kVL:
-      return Quantity::kSpeed;
-    default:
-      return Quantity::kLength;
-  }
+  const VariableEntry* e = entryOf(variable);
+  return e ? e->quantity : Quantity::kLength;
 }
 
 Quantity quantityOf(Interval interval) {
@@ -144,29 +151,8 @@ std::string formatNumber(double value) {
 }
 
 double LegVariables::value(Variable variable) const {
-  switch (variable) {
-    case Variable::kXX:
-      return xx;
-    case Variable::kYY:
-      return yy;
-    case Variable::kDD:
-      return dd;
-    case Variable::kSS:
-      return ss;
-    case Variable::kXXO:
-      return xxo;
-    case Variable::kYYO:
-      return yyo;
-    case Variable::kDDO:
-      return ddo;
-    case Variable::kSSO:
-      return sso;
-    case Variable::kVR:
-      return vr;
-    case Variable::kVL:
-      return vl;
-  }
-  return 0.0;
+  const VariableEntry* e = entryOf(variable);
+  return e ? this->*(e->field) : 0.0;
 }
 
 }  // namespace core
