@@ -52,10 +52,9 @@ Reply makeValueReply(Variable variable, double value, std::string detail, double
 
 Reply makeValueReply(Interval interval, double value, std::string detail, double time,
                      const LegVariables& status) {
-  Reply r = makeReply(Reply::Kind::kValue, time, status, 0, {}, std::move(detail));
+  Reply r = makeValueReply(Variable::kSS, value, std::move(detail), time, status);
   r.variable = intervalName(interval);
   r.interval = interval;
-  r.value = value;
   return r;
 }
 

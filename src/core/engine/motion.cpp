@@ -6,15 +6,11 @@
 namespace yamabico_leg {
 namespace core {
 namespace engine {
-namespace {
-
 std::string shortNumber(double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.6g", value);
   return buffer;
 }
-
-}  // namespace
 
 std::string ExecutingMotion::start(QueuedCommand queued, const PathState& pose,
                                    TransientProfiler* profiler, const LegParameters& parameters,

@@ -2,21 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace yamabico_leg {
 namespace core {
 namespace engine {
-namespace {
-
-std::string shortNumber(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-  return buffer;
-}
-
-}  // namespace
-
 PeriodPlanner::PeriodPlanner(EngineUnits& units)
     : units_(units), time_(units.measured.time), pose_(units.measured.pose) {}
 
