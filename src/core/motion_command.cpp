@@ -1,7 +1,8 @@
 // Motion and control commands of the paper's section 2: text form and the checks that the grammar
-// cannot express (SPEC 3.1, 4.6).
+// cannot express (doc/semantics.md 3.1, 4.6).
 #include "yamabico_leg/core/motion_command.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace yamabico_leg {
@@ -27,8 +28,8 @@ CommandIssue issue(CommandIssue::Part part, std::string message, std::string exp
   return result;
 }
 
-// SPEC 4.6: `and stop` brakes onto a distance (SS/SSO) or an angle (DD/DDO) that the operation
-// actually moves: gostraight moves SS only, spin DD only, turn both.
+// doc/semantics.md 4.6: `and stop` brakes onto a distance (SS/SSO) or an angle (DD/DDO) that the
+// operation actually moves: gostraight moves SS only, spin DD only, turn both.
 bool stopApplies(Operation operation, Variable variable) {
   const bool distance = variable == Variable::kSS || variable == Variable::kSSO;
   const bool angle = variable == Variable::kDD || variable == Variable::kDDO;
@@ -69,6 +70,36 @@ int offsetDirection(const MotionCommand& command, Variable variable) {
       return distance ? speed_sign : speed_sign * (command.radius > 0.0 ? 1 : -1);
   }
   return 0;
+}
+
+WheelTargets wheelTargetSpeeds(const MotionCommand& command, double half_tread,
+                               double max_wheel_speed) {
+  WheelTargets t;
+  const double v = command.speed;
+  switch (command.operation) {
+    case Operation::kGoStraight:
+      t.requested_right = v;
+      t.requested_left = v;
+      break;
+    case Operation::kTurn:
+      t.requested_right = (command.radius + half_tread) / command.radius * v;
+      t.requested_left = (command.radius - half_tread) / command.radius * v;
+      break;
+    case Operation::kSpin:
+      t.requested_right = v;
+      t.requested_left = -v;
+      break;
+  }
+  t.right = t.requested_right;
+  t.left = t.requested_left;
+  const double top = std::max(std::abs(t.right), std::abs(t.left));
+  if (top > max_wheel_speed) {
+    t.limited = true;
+    t.factor = max_wheel_speed / top;
+    t.right *= t.factor;
+    t.left *= t.factor;
+  }
+  return t;
 }
 
 const char* operationName(Operation operation) {
