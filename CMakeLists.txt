@@ -71,6 +71,14 @@ set(YAMABICO_ROS_INCLUDES include src/ros ${catkin_INCLUDE_DIRS}
 add_library(yamabico_leg_ros
   src/ros/message_conversions.cpp
   src/ros/robot_geometry.cpp
+  src/ros/node_options.cpp
+  src/ros/loop_clock.cpp
+  src/ros/request_queue.cpp
+  src/ros/driver_tap.cpp
+  src/ros/control_loop.cpp
+  src/ros/leg_interface.cpp
+  src/ros/path_visualizer.cpp
+  src/ros/leg_publishers.cpp
   src/ros/leg_node.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
@@ -89,7 +97,7 @@ target_link_libraries(yamabico_leg_drivers yamabico_leg_core ${catkin_LIBRARIES}
 
 add_executable(leg_cmd src/tools/leg_cmd.cpp)
 target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
-target_link_libraries(leg_cmd ${catkin_LIBRARIES})
+target_link_libraries(leg_cmd yamabico_leg_ros ${catkin_LIBRARIES})
 add_dependencies(leg_cmd ${PROJECT_NAME}_generate_messages_cpp)
 
 install(TARGETS leg_node leg_cmd yamabico_leg_ros yamabico_leg_drivers

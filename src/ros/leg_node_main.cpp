@@ -1,4 +1,4 @@
-// leg_node: the leg subsystem behind the ROS interface of SPEC 5.
+// leg_node: the leg subsystem behind its ROS interface (README, "ROS interface").
 #include <csignal>
 #include <ctime>
 

@@ -21,6 +21,24 @@ void fillDiagonal(const CovarianceDiagonal& diagonal, boost::array<double, 36>* 
 
 }  // namespace
 
+const char* const kVariableNameList = "XX YY DD SS XXO YYO DDO SSO VL VR";
+
+std::optional<core::Reply::Kind> replyKindFromRos(uint8_t kind) {
+  // The message's numbering is the core's (static_asserts in toRos below).
+  if (kind > Reply::ERROR) return std::nullopt;
+  return static_cast<core::Reply::Kind>(kind);
+}
+
+const char* replyKindName(uint8_t kind) {
+  const auto core_kind = replyKindFromRos(kind);
+  return core_kind ? core::replyKindName(*core_kind) : "UNKNOWN";
+}
+
+bool isFinalReply(uint8_t kind) {
+  const auto core_kind = replyKindFromRos(kind);
+  return core_kind && core::isFinal(*core_kind);
+}
+
 LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp,
                 const std::string& frame) {
   LegStatus msg;
@@ -92,7 +110,7 @@ bool fromRos(const TerminatingCondition& msg, core::TerminatingCondition* out, s
       const auto variable = core::variableFromName(msg.variable);
       if (!variable) {
         *error = "unknown variable '" + msg.variable +
-                 "' in a VARIABLE condition; expected one of XX YY DD SS XXO YYO DDO SSO VL VR";
+                 "' in a VARIABLE condition; expected one of " + kVariableNameList;
         return false;
       }
       condition.variable = *variable;

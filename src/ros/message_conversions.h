@@ -2,6 +2,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -21,6 +23,17 @@
 #include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
+
+// The names of the leg variables, for error messages ("XX YY DD SS XXO YYO DDO SSO VL VR").
+extern const char* const kVariableNameList;
+
+// The kind of a yamabico_leg/Reply message (Reply::ACCEPTED ...) as the core's kind; nullopt for
+// a number that is no kind.
+std::optional<core::Reply::Kind> replyKindFromRos(uint8_t kind);
+// "ACCEPTED", ... ("UNKNOWN" for a number that is no kind).
+const char* replyKindName(uint8_t kind);
+// The final reply of a motion command: TERMINATED, CANCELLED or ABORTED.
+bool isFinalReply(uint8_t kind);
 
 // Leg status and replies. `frame` is the odom frame the status is expressed in.
 LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp, const std::string& frame);

@@ -1,7 +1,7 @@
-// leg_cmd "<sequence>": sends a command sequence (SPEC 3) through leg/execute, prints every reply
-// on leg/reply as it comes, and waits for the final reply (TERMINATED, CANCELLED or ABORTED) of
-// every motion command it queued. Exit 0 when they all came; 1 on a rejected text (the error is
-// printed) or when the leg cannot be reached; 2 on bad usage.
+// leg_cmd "<sequence>": sends a command sequence (README, "The command language") through
+// leg/execute, prints every reply on leg/reply as it comes, and waits for the final reply
+// (TERMINATED, CANCELLED or ABORTED) of every motion command it queued. Exit 0 when they all came;
+// 1 on a rejected text (the error is printed) or when the leg cannot be reached; 2 on bad usage.
 //
 //   rosrun yamabico_leg leg_cmd "gostraight in 0.2 until SSO = 1; gostraight in 0 until speed = 0"
 //   rosrun yamabico_leg leg_cmd --file plan.txt
@@ -19,24 +19,15 @@
 
 #include <ros/ros.h>
 
+#include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Reply.h"
 
 namespace {
 
-const char* kindName(uint8_t kind) {
-  static const char* names[] = {"ACCEPTED", "STARTED", "TERMINATED", "CANCELLED",
-                                "ABORTED",  "VALUE",   "SIGNAL",     "ERROR"};
-  return kind < 8 ? names[kind] : "UNKNOWN";
-}
-
-bool isFinal(uint8_t kind) {
-  return kind == yamabico_leg::Reply::TERMINATED || kind == yamabico_leg::Reply::CANCELLED ||
-         kind == yamabico_leg::Reply::ABORTED;
-}
-
 void print(const yamabico_leg::Reply& r) {
-  std::printf("%.6f %-10s id=%" PRIu32, r.header.stamp.toSec(), kindName(r.kind), r.command_id);
+  std::printf("%.6f %-10s id=%" PRIu32, r.header.stamp.toSec(), yamabico_leg::replyKindName(r.kind),
+              r.command_id);
   if (!r.tag.empty()) std::printf(" tag=%s", r.tag.c_str());
   if (!r.variable.empty()) std::printf(" %s=%.9g", r.variable.c_str(), r.value);
   if (!r.detail.empty()) std::printf(" (%s)", r.detail.c_str());
@@ -57,7 +48,7 @@ class Client {
     } else {
       early_.push_back(*msg);  // before the execute response: printed once we know our ids
     }
-    if (isFinal(msg->kind)) finished_.insert(msg->command_id);
+    if (yamabico_leg::isFinalReply(msg->kind)) finished_.insert(msg->command_id);
     changed_.notify_all();
   }
 

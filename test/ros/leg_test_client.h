@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/LegStatus.h"
 #include "yamabico_leg/MotionCommand.h"
@@ -20,16 +21,6 @@
 
 namespace yamabico_leg {
 namespace test {
-
-inline const char* kindName(uint8_t kind) {
-  static const char* names[] = {"ACCEPTED", "STARTED", "TERMINATED", "CANCELLED",
-                                "ABORTED",  "VALUE",   "SIGNAL",     "ERROR"};
-  return kind < 8 ? names[kind] : "?";
-}
-
-inline bool isFinal(uint8_t kind) {
-  return kind == Reply::TERMINATED || kind == Reply::CANCELLED || kind == Reply::ABORTED;
-}
 
 class LegClient {
  public:
@@ -94,7 +85,7 @@ class LegClient {
     return waitUntil(
         [&] {
           for (uint32_t id : ids) {
-            if (!findLocked(id, [](const Reply& r) { return isFinal(r.kind); })) return false;
+            if (!findLocked(id, [](const Reply& r) { return isFinalReply(r.kind); })) return false;
           }
           return true;
         },
@@ -133,7 +124,7 @@ class LegClient {
   Reply reply(uint32_t id, uint8_t kind) {
     std::lock_guard<std::mutex> lock(mutex_);
     const Reply* r = findLocked(id, [kind](const Reply& x) { return x.kind == kind; });
-    EXPECT_TRUE(r != nullptr) << "no " << kindName(kind) << " reply for command " << id;
+    EXPECT_TRUE(r != nullptr) << "no " << replyKindName(kind) << " reply for command " << id;
     return r ? *r : Reply();
   }
   std::vector<LegStatus> statuses() {

@@ -30,7 +30,7 @@ TEST(DriverFault, AbortsCancelsStopsAndKeepsServing) {
   EXPECT_EQ(leg.reply(r.ids[2], Reply::CANCELLED).command_id, r.ids[2]);
   for (uint32_t id : r.ids) {
     int finals = 0;
-    for (const auto& x : leg.repliesAbout(id)) finals += isFinal(x.kind);
+    for (const auto& x : leg.repliesAbout(id)) finals += isFinalReply(x.kind);
     EXPECT_EQ(finals, 1) << "command " << id;
   }
   // The wheels are commanded to rest.

@@ -29,7 +29,7 @@ class Sequences : public ::testing::Test {
     std::string out;
     for (const auto& r : leg.replies()) {
       if (std::find(ids.begin(), ids.end(), r.command_id) == ids.end()) continue;
-      out += std::string(kindName(r.kind)) + std::to_string(r.command_id - ids[0] + 1) + " ";
+      out += std::string(replyKindName(r.kind)) + std::to_string(r.command_id - ids[0] + 1) + " ";
     }
     return out;
   }

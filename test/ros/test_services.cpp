@@ -1,4 +1,5 @@
-// Every service of SPEC 5 with good and bad arguments, and the two command topics (wall time).
+// Every service of the leg (README, "Services") with good and bad arguments, and the two command
+// topics (wall time).
 #include <sys/wait.h>
 #include <algorithm>
 #include <cmath>
@@ -241,7 +242,7 @@ TEST_F(Services, CommandTopicsGiveRepliesWithTags) {
       [](const std::vector<Reply>& replies) {
         int finals = 0, errors = 0;
         for (const auto& r : replies) {
-          finals += isFinal(r.kind);
+          finals += isFinalReply(r.kind);
           errors += r.kind == Reply::ERROR;
         }
         return finals >= 2 && errors >= 3;

@@ -33,5 +33,11 @@ struct Reply {
 
 const char* replyKindName(Reply::Kind kind);  // "ACCEPTED", ...
 
+// TERMINATED, CANCELLED and ABORTED end a motion command: each command gets exactly one of them.
+inline bool isFinal(Reply::Kind kind) {
+  return kind == Reply::Kind::kTerminated || kind == Reply::Kind::kCancelled ||
+         kind == Reply::Kind::kAborted;
+}
+
 }  // namespace core
 }  // namespace yamabico_leg

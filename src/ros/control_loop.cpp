@@ -1,0 +1,346 @@
+#include "control_loop.h"
+
+#include <pthread.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include <ros/console.h>
+
+namespace yamabico_leg {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+// With a driven clock the control thread waits when this many tick outputs are waiting to be
+// published (about ten seconds of robot time at 100 Hz): memory stays bounded at any
+// realtime_factor.
+constexpr std::size_t kDrivenPublishBacklog = 1000;
+
+double secondsSince(SteadyClock::time_point start) {
+  return std::chrono::duration<double>(SteadyClock::now() - start).count();
+}
+
+// Replies that change what the queue will do, hence its predicted path.
+bool changesQueue(core::Reply::Kind kind) {
+  switch (kind) {
+    case core::Reply::Kind::kAccepted:
+    case core::Reply::Kind::kStarted:
+    case core::Reply::Kind::kTerminated:
+    case core::Reply::Kind::kCancelled:
+    case core::Reply::Kind::kAborted:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// PredictionPacer
+
+bool PredictionPacer::due(double t) {
+  if (!stale_ || t - last_ < interval_) return false;
+  stale_ = false;
+  last_ = t;
+  return true;
+}
+
+bool PredictionPacer::took(double seconds) {
+  if (seconds > period_) {
+    interval_ = std::min(kMaxInterval, 2.0 * std::max(interval_, seconds));
+    return true;
+  }
+  interval_ = min_interval_;
+  return false;
+}
+
+bool PredictionPacer::isNews(bool empty) {
+  if (empty && last_empty_) return false;
+  last_empty_ = empty;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// ControlLoop: set-up and shutdown (main thread)
+
+ControlLoop::ControlLoop(const NodeOptions& options)
+    : options_(options),
+      period_(options.leg.controlPeriod()),
+      rates_(options.status_rate, options.odom_rate, options.path_rate),
+      prediction_(options.prediction_min_interval, period_) {}
+
+ControlLoop::~ControlLoop() { stop(); }
+
+bool ControlLoop::load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::string* error) {
+  const bool use_sim_time = ros::Time::isSimTime();
+  if (!use_sim_time && options_.drive_clock) {
+    ROS_WARN("~drive_clock is set but /use_sim_time is not: running on wall time");
+  }
+  clock_ = std::make_unique<LoopClock>(nh, clockModeFor(use_sim_time, options_.drive_clock),
+                                       options_.realtime_factor, period_);
+  try {
+    loader_ = std::make_unique<pluginlib::ClassLoader<WheelDriver>>("yamabico_leg",
+                                                                    "yamabico_leg::WheelDriver");
+    driver_ = loader_->createInstance(options_.driver);
+  } catch (const pluginlib::PluginlibException& e) {
+    std::string declared;
+    if (loader_) {
+      for (const auto& name : loader_->getDeclaredClasses()) declared += " " + name;
+    }
+    *error = "cannot load the wheel driver ~driver '" + options_.driver +
+             "' (declared:" + declared + "): " + e.what();
+    return false;
+  }
+  driver_->setTimeOrigin(clock_->origin().rosTime());
+  ros::NodeHandle driver_nh(private_nh, driver_->parameterNamespace());
+  std::string driver_error;
+  if (!driver_->init(nh, driver_nh, options_.leg, &driver_error)) {
+    *error = "the wheel driver '" + options_.driver + "' failed to initialise: " + driver_error;
+    return false;
+  }
+  tap_ = std::make_unique<DriverTap>(driver_.get());
+  try {
+    engine_ = std::make_unique<core::LegEngine>(options_.leg, tap_.get());
+  } catch (const std::exception& e) {
+    *error = std::string("bad leg parameters: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool ControlLoop::driverProvidesJointStates() const { return driver_->providesJointStates(); }
+
+TimeOrigin ControlLoop::restartClock() {
+  clock_->restart();
+  driver_->setTimeOrigin(clock_->origin().rosTime());
+  return clock_->origin();
+}
+
+void ControlLoop::start(TickOutputQueue* output) {
+  output_ = output;
+  running_ = true;
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "leg_control");
+    run();
+  });
+  const ClockRule& rule = clock_->rule();
+  ROS_INFO(
+      "leg_node: driver %s, tread %.4g m, wheel radius %.4g m, control %.4g Hz on %s%s, "
+      "odom %.4g Hz, status %.4g Hz, frames %s -> %s%s",
+      options_.driver.c_str(), options_.leg.tread, options_.leg.wheel_radius,
+      options_.leg.control_rate, rule.description,
+      rule.drives_clock ? (" x" + std::to_string(options_.realtime_factor)).c_str() : "",
+      options_.odom_rate, options_.status_rate, options_.odom_frame.c_str(),
+      options_.base_frame.c_str(), options_.publish_tf ? " (tf)" : " (no tf)");
+}
+
+bool ControlLoop::stop() {
+  if (!running_.exchange(false)) return false;
+  if (thread_.joinable()) thread_.join();
+  // The control thread is gone: the engine is ours.
+  const bool busy = engine_ && engine_->busy();
+  if (busy) {
+    engine_->abort("leg_node shutting down");
+    takeReplies();
+    handOff();
+    output_->flush();
+  }
+  return busy;
+}
+
+void ControlLoop::logSummary(std::size_t publish_queue_depth) {
+  ROS_INFO(
+      "leg_node: %lu ticks, %lu skipped in all; since %s: %s; longest prediction %.3f ms; "
+      "publish queue depth max %zu",
+      static_cast<unsigned long>(ticks_), static_cast<unsigned long>(skipped_ticks_),
+      timing_reset_ ? "the last ~loop_statistics call" : "the start",
+      timing_.summary(period_).c_str(), 1e3 * max_prediction_seconds_, publish_queue_depth);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tasks from other threads
+
+void ControlLoop::post(Task task) {
+  requests_.post([this, task = std::move(task)] { runTask(task); });
+}
+
+bool ControlLoop::call(Task task, std::string* error) {
+  return requests_.call([this, task = std::move(task)] { runTask(task); }, options_.request_timeout,
+                        error);
+}
+
+void ControlLoop::runTask(const Task& task) {
+  OnLoop on_loop(*this);
+  task(on_loop);
+  takeReplies();
+  handOff();
+}
+
+core::ExecuteResult ControlLoop::OnLoop::execute(std::string_view text) {
+  return loop_.engine_->execute(text);
+}
+
+core::ExecuteResult ControlLoop::OnLoop::execute(const core::MotionCommand& command) {
+  return loop_.engine_->execute(command);
+}
+
+core::ExecuteResult ControlLoop::OnLoop::execute(const core::ControlCommand& command) {
+  const core::ExecuteResult result = loop_.engine_->execute(command);
+  // These change the targets of what runs without a reply that says so.
+  if (command.kind == core::ControlCommand::Kind::kUpdate ||
+      command.kind == core::ControlCommand::Kind::kTerminate ||
+      command.kind == core::ControlCommand::Kind::kCancel) {
+    loop_.prediction_.markStale();
+  }
+  return result;
+}
+
+void ControlLoop::OnLoop::reject(const std::string& tag, const std::string& detail) {
+  core::Reply reply;
+  reply.kind = core::Reply::Kind::kError;
+  reply.tag = tag;
+  reply.detail = detail;
+  reply.time = loop_.engine_->time();
+  reply.status = loop_.engine_->status();
+  loop_.takeReplies();  // whatever the engine said before it comes first
+  loop_.pending_.replies.push_back(std::move(reply));
+}
+
+std::string ControlLoop::OnLoop::takeLoopStatistics() {
+  std::string summary = loop_.timing_.summary(loop_.period_);
+  loop_.timing_.reset();
+  loop_.timing_reset_ = true;
+  return summary;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The control thread
+
+void ControlLoop::run() {
+  const TickSchedule& schedule = clock_->schedule();
+  uint64_t k = 0;
+  while (running_) {
+    const double t = static_cast<double>(k) * period_;
+    if (!waitForTick(t)) break;
+    const double late = clock_->lateness(t);  // engine seconds
+    if (k > 0) timing_.lateness.add(late);
+    const TickSchedule::LateTick action = schedule.onLate(k, late);
+    if (action.skip_to > k) {
+      ROS_WARN_THROTTLE(5.0, "leg_node: control loop %.1f ms late; skipping %lu ticks", 1e3 * late,
+                        static_cast<unsigned long>(action.skip_to - k));
+      skipped_ticks_ += action.skip_to - k;
+      timing_.skipped += action.skip_to - k;
+      k = action.skip_to;
+      continue;
+    }
+    if (action.wall_origin_shift > 0.0) clock_->shiftWallOrigin(action.wall_origin_shift);
+    if (clock_->rule().drives_clock) {
+      // Our own clock may wait for the publish thread: without this, a realtime_factor larger
+      // than the machine can serve grows the queue of messages without bound.
+      output_->waitBelow(kDrivenPublishBacklog);
+      pending_.clock = t;
+    }
+    tick(t);
+    ++k;
+  }
+}
+
+bool ControlLoop::waitForTick(double t) {
+  const TickSchedule& schedule = clock_->schedule();
+  for (;;) {
+    if (!running_ || !ros::ok()) return false;
+    const double late = clock_->lateness(t);
+    if (schedule.isDue(late)) {
+      // Due (or late): still run the requests that are ready, so that a loop with no slack (a
+      // driven clock at a large realtime_factor) cannot starve them.
+      requests_.runAvailable(0.0);
+      output_->flush();  // the replies of those requests
+      return true;
+    }
+    requests_.runAvailable(std::min(schedule.wallSecondsToWait(late), 0.05));
+    output_->flush();
+  }
+}
+
+void ControlLoop::tick(double t) {
+  const auto start = SteadyClock::now();
+  engine_->tick(t);
+  ++ticks_;
+  logDriverFault();
+  takeReplies();
+
+  std::vector<core::PathSample> samples = engine_->takePathSamples();
+  unsent_samples_.insert(unsent_samples_.end(), samples.begin(), samples.end());
+  if (rates_.status.due(t, period_))
+    pending_.status = LegSample{engine_->status(), engine_->time()};
+  if (rates_.odometry.due(t, period_)) {
+    // The travelled path goes to the publish thread with the odometry, not every tick.
+    pending_.travelled = std::move(unsent_samples_);
+    unsent_samples_.clear();
+    pending_.odometry = LegSample{engine_->status(), engine_->time()};
+    if (!driver_->providesJointStates() && tap_->hasReading())
+      pending_.joints = tap_->lastReading();
+  }
+  // The replies and the state of this tick go out now, not after a prediction of many commands.
+  handOff();
+  output_->flush();
+  updatePrediction(t);
+  if (rates_.path.due(t, period_)) pending_.path_time = t;
+  handOff();
+  output_->flush();
+  timing_.duration.add(secondsSince(start));
+}
+
+void ControlLoop::logDriverFault() {
+  if (auto fault = tap_->takeFault()) {
+    if (!driver_faulted_) {
+      ROS_ERROR(
+          "leg_node: wheel driver fault (%s): the executing command is ABORTED, the "
+          "queue CANCELLED and the wheels commanded to rest",
+          fault->c_str());
+    } else {
+      ROS_ERROR_THROTTLE(5.0, "leg_node: wheel driver still faulty (%s)", fault->c_str());
+    }
+    driver_faulted_ = true;
+  } else if (driver_faulted_) {
+    ROS_INFO("leg_node: wheel driver works again");
+    driver_faulted_ = false;
+  }
+}
+
+void ControlLoop::updatePrediction(double t) {
+  if (!prediction_.due(t)) return;
+  const auto start = SteadyClock::now();
+  std::vector<core::PathSample> prediction =
+      engine_->busy() ? engine_->predictPath(options_.prediction_horizon, options_.prediction_step)
+                      : std::vector<core::PathSample>{};
+  const double seconds = secondsSince(start);
+  max_prediction_seconds_ = std::max(max_prediction_seconds_, seconds);
+  if (prediction_.took(seconds)) {
+    ROS_WARN_THROTTLE(10.0,
+                      "leg_node: predicting the path took %.1f ms (control period %.1f ms);"
+                      " predicting at most every %.2f s",
+                      1e3 * seconds, 1e3 * period_, prediction_.interval());
+  }
+  if (prediction_.isNews(prediction.empty())) {
+    pending_.prediction = PredictedPath{std::move(prediction), t};
+  }
+}
+
+void ControlLoop::takeReplies() {
+  for (core::Reply& reply : engine_->takeReplies()) {
+    if (changesQueue(reply.kind)) prediction_.markStale();
+    pending_.replies.push_back(std::move(reply));
+  }
+}
+
+void ControlLoop::handOff() {
+  if (pending_.empty()) return;
+  output_->push(std::move(pending_));
+  pending_ = TickOutput();
+}
+
+}  // namespace yamabico_leg

@@ -1,0 +1,162 @@
+// ControlLoop: the control thread and the only owner of the engine and the wheel driver (README,
+// "Time, threads and faults"). It ticks the engine on an ideal schedule (k * period on the
+// LoopClock) and, between ticks, runs the tasks other threads post to it; each tick's output goes
+// to the publish thread as a TickOutput. It never publishes itself.
+//
+// Classes and threads:
+// - ControlLoop: built, loaded, started and stopped on the main thread; post() / call() from any
+//   other thread; everything else runs on the control thread (`leg_control`) it starts. After
+//   stop() the engine is the main thread's (to ABORT what still runs).
+// - ControlLoop::OnLoop: the control thread's access to the engine, handed to a posted Task
+//   while it runs there; no other thread can get one.
+// - PredictionPacer: control thread (when to predict the path of the queue again).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include <ros/node_handle.h>
+#include <boost/shared_ptr.hpp>
+#include <pluginlib/class_loader.hpp>
+
+#include "driver_tap.h"
+#include "loop_clock.h"
+#include "loop_timing.h"
+#include "node_options.h"
+#include "request_queue.h"
+#include "tick_output.h"
+#include "yamabico_leg/core/leg_engine.h"
+#include "yamabico_leg/wheel_driver.h"
+
+namespace yamabico_leg {
+
+// The predicted path is recomputed when the queue changed, at most every interval() of robot
+// time. The prediction runs on the control thread (it copies the live engine): when one takes
+// longer than a control period, the interval doubles (up to 10 s) so that the loop keeps its
+// period, and returns to the minimum once predictions are fast again.
+class PredictionPacer {
+ public:
+  static constexpr double kMaxInterval = 10.0;  // s of robot time
+
+  PredictionPacer(double min_interval, double period)
+      : min_interval_(min_interval), period_(period), interval_(min_interval) {}
+
+  // The queue changed (a command was accepted, started, finished, or updated).
+  void markStale() { stale_ = true; }
+  // True when the tick at t is to predict; the prediction is then no longer stale.
+  bool due(double t);
+  // A prediction took `seconds` (wall). True when that was longer than a control period.
+  bool took(double seconds);
+  // Whether a prediction (`empty` or not) is worth publishing: not two empty ones in a row.
+  bool isNews(bool empty);
+  double interval() const { return interval_; }
+
+ private:
+  double min_interval_;
+  double period_;
+  double interval_;
+  bool stale_ = true;
+  double last_ = -1e9;
+  bool last_empty_ = true;
+};
+
+class ControlLoop {
+ public:
+  class OnLoop;
+  using Task = std::function<void(OnLoop&)>;
+
+  explicit ControlLoop(const NodeOptions& options);
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  // Main thread. The clock (a driven clock publishes its first /clock, a simulated one waits for
+  // /clock), the driver plugin (~driver, initialised with its parameter namespace), the engine.
+  // False and `error` on any failure.
+  bool load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::string* error);
+  // After load(): the driver publishes joint_states itself; the /clock publisher of a driven clock.
+  bool driverProvidesJointStates() const;
+  const ros::Publisher& clockPublisher() const { return clock_->clockPublisher(); }
+
+  // Main thread: engine time 0 is now. Returns the origin, fixed from then on.
+  TimeOrigin restartClock();
+  // Main thread: starts the control thread, which hands its output to `output` (the publish
+  // thread must be running already).
+  void start(TickOutputQueue* output);
+  // Main thread: ends the control thread, then ABORTs what still runs ("leg_node shutting
+  // down") so that every command gets its final reply, handed to the output. True when it
+  // aborted something.
+  bool stop();
+  // Main thread, after stop(): the ticks, skips and timing since the start in one log line.
+  void logSummary(std::size_t publish_queue_depth);
+
+  // Any thread but the control thread. `task` runs on the control thread between ticks; the
+  // replies it causes are published after it.
+  void post(Task task);
+  // As post(), and waits up to ~request_timeout for it to have run. False and `error` when the
+  // loop did not take it in time (it then never runs).
+  bool call(Task task, std::string* error);
+
+ private:
+  void run();                  // the control thread
+  bool waitForTick(double t);  // false when stopping
+  void tick(double t);
+  void logDriverFault();
+  void updatePrediction(double t);
+  void runTask(const Task& task);
+  void takeReplies();  // the engine's replies into pending_
+  void handOff();      // pending_ to the publish thread
+
+  const NodeOptions options_;
+  const double period_;
+
+  // Control thread (main thread before start() and after stop()).
+  std::unique_ptr<pluginlib::ClassLoader<WheelDriver>> loader_;
+  boost::shared_ptr<WheelDriver> driver_;
+  std::unique_ptr<DriverTap> tap_;
+  std::unique_ptr<core::LegEngine> engine_;
+  std::unique_ptr<LoopClock> clock_;
+  bool driver_faulted_ = false;
+  PublishRates rates_;
+  PredictionPacer prediction_;
+  std::vector<core::PathSample> unsent_samples_;  // go with the next odometry
+  TickOutput pending_;                            // handed off by handOff()
+  TickOutputQueue* output_ = nullptr;
+
+  // Loop statistics (control thread; the main thread's after stop()).
+  uint64_t ticks_ = 0;
+  uint64_t skipped_ticks_ = 0;  // since start (timing_ counts since its last reset)
+  double max_prediction_seconds_ = 0.0;
+  LoopTiming timing_;  // lateness and duration of every tick
+  bool timing_reset_ = false;
+
+  RequestQueue requests_;  // any thread -> control thread
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+// What a Task can do on the control thread. Every execute() publishes the replies it causes
+// once the task ends.
+class ControlLoop::OnLoop {
+ public:
+  core::ExecuteResult execute(std::string_view text);
+  core::ExecuteResult execute(const core::MotionCommand& command);
+  core::ExecuteResult execute(const core::ControlCommand& command);
+  // Publishes an ERROR reply (a command refused before the engine saw it).
+  void reject(const std::string& tag, const std::string& detail);
+  // The loop statistics since the start or the previous call; counting starts again.
+  std::string takeLoopStatistics();
+
+ private:
+  friend class ControlLoop;
+  explicit OnLoop(ControlLoop& loop) : loop_(loop) {}
+  ControlLoop& loop_;
+};
+
+}  // namespace yamabico_leg

@@ -1,0 +1,204 @@
+#include "leg_interface.h"
+
+#include <optional>
+#include <utility>
+
+#include <ros/console.h>
+#include <std_srvs/Trigger.h>
+#include <boost/function.hpp>
+
+#include "message_conversions.h"
+#include "yamabico_leg/Execute.h"
+#include "yamabico_leg/Get.h"
+#include "yamabico_leg/ResetInterval.h"
+#include "yamabico_leg/SetInterval.h"
+#include "yamabico_leg/Update.h"
+
+namespace yamabico_leg {
+namespace {
+
+using Query = LegInterface::Query;
+
+Query controlQuery(const core::ControlCommand& command) {
+  return [command](ControlLoop::OnLoop& loop) { return loop.execute(command); };
+}
+
+core::ControlCommand controlCommand(core::ControlCommand::Kind kind) {
+  core::ControlCommand command;
+  command.kind = kind;
+  return command;
+}
+
+// The response of the services that answer success and a message.
+template <class Response>
+void fillSuccessAndMessage(const core::ExecuteResult& result, Response* response) {
+  response->success = result.success;
+  response->message = result.message;
+}
+
+// leg/get: the variable's value (its name as the message) or the error.
+Query parseGet(const Get::Request& request, std::string* error) {
+  const auto variable = core::variableFromName(request.variable);
+  if (!variable) {
+    *error = "unknown variable '" + request.variable + "'; expected one of " + kVariableNameList;
+    return {};
+  }
+  core::ControlCommand command = controlCommand(core::ControlCommand::Kind::kGet);
+  command.variable = *variable;
+  return [command](ControlLoop::OnLoop& loop) {
+    core::ExecuteResult result = loop.execute(command);
+    if (result.success) result.message = core::variableName(command.variable);
+    return result;
+  };
+}
+
+void fillGet(const core::ExecuteResult& result, Get::Response* response) {
+  response->success = result.success && !result.values.empty();
+  response->value = result.values.empty() ? 0.0 : result.values.front();
+  response->message = result.message;
+}
+
+Query parseUpdate(const Update::Request& request, std::string* error) {
+  const auto variable = core::variableFromName(request.variable);
+  if (!variable || !core::isUpdatable(*variable)) {
+    *error = "update: '" + request.variable +
+             "' is not an updatable variable; expected one of XX YY DD SS";
+    return {};
+  }
+  core::ControlCommand command = controlCommand(core::ControlCommand::Kind::kUpdate);
+  command.variable = *variable;
+  command.value = request.value;
+  return controlQuery(command);
+}
+
+// leg/set and leg/reset: the control command on an interval signal named `name`.
+std::optional<core::ControlCommand> intervalCommand(core::ControlCommand::Kind kind,
+                                                    const char* verb, const std::string& name,
+                                                    std::string* error) {
+  const auto interval = core::intervalFromName(name);
+  if (!interval) {
+    *error = std::string(verb) + ": unknown interval '" + name + "'; expected SSI or DDI";
+    return std::nullopt;
+  }
+  core::ControlCommand command = controlCommand(kind);
+  command.interval = *interval;
+  return command;
+}
+
+}  // namespace
+
+template <class Request, class Response>
+void LegInterface::serve(ros::NodeHandle& nh, const std::string& name,
+                         std::function<Query(const Request&, std::string* error)> parse,
+                         std::function<void(const core::ExecuteResult&, Response*)> fill) {
+  boost::function<bool(Request&, Response&)> handler = [this, parse, fill](Request& request,
+                                                                           Response& response) {
+    core::ExecuteResult result;
+    std::string error;
+    const Query query = parse(request, &error);
+    if (!query) {
+      result.message = error;
+    } else if (!loop_->call([&](ControlLoop::OnLoop& on_loop) { result = query(on_loop); },
+                            &error)) {
+      result = core::ExecuteResult();
+      result.message = error;
+    }
+    fill(result, &response);
+    return true;
+  };
+  services_.push_back(nh.advertiseService(name, handler));
+}
+
+LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop)
+    : loop_(loop) {
+  using Kind = core::ControlCommand::Kind;
+  command_subscriber_ = nh.subscribe("leg/command", 100000, &LegInterface::onCommand, this,
+                                     ros::TransportHints().tcpNoDelay());
+  command_text_subscriber_ = nh.subscribe("leg/command_text", 10000, &LegInterface::onCommandText,
+                                          this, ros::TransportHints().tcpNoDelay());
+
+  serve<Execute::Request, Execute::Response>(
+      nh, "leg/execute",
+      [](const Execute::Request& request, std::string*) -> Query {
+        return [text = request.text](ControlLoop::OnLoop& loop) {
+          return loop.execute(std::string_view(text));
+        };
+      },
+      [](const core::ExecuteResult& result, Execute::Response* response) {
+        fillSuccessAndMessage(result, response);
+        response->ids = result.ids;
+        response->values = result.values;
+      });
+  serve<Get::Request, Get::Response>(nh, "leg/get", parseGet, fillGet);
+  serve<Update::Request, Update::Response>(nh, "leg/update", parseUpdate,
+                                           fillSuccessAndMessage<Update::Response>);
+  serve<SetInterval::Request, SetInterval::Response>(
+      nh, "leg/set",
+      [](const SetInterval::Request& request, std::string* error) -> Query {
+        auto command = intervalCommand(Kind::kSet, "set", request.interval, error);
+        if (!command) return {};
+        command->value = request.value;
+        return controlQuery(*command);
+      },
+      fillSuccessAndMessage<SetInterval::Response>);
+  serve<ResetInterval::Request, ResetInterval::Response>(
+      nh, "leg/reset",
+      [](const ResetInterval::Request& request, std::string* error) -> Query {
+        const auto command = intervalCommand(Kind::kReset, "reset", request.interval, error);
+        return command ? controlQuery(*command) : Query();
+      },
+      fillSuccessAndMessage<ResetInterval::Response>);
+  for (auto [name, kind] : {std::make_pair("leg/terminate", Kind::kTerminate),
+                            std::make_pair("leg/cancel", Kind::kCancel)}) {
+    serve<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        nh, name,
+        [kind = kind](const std_srvs::Trigger::Request&, std::string*) {
+          return controlQuery(controlCommand(kind));
+        },
+        fillSuccessAndMessage<std_srvs::Trigger::Response>);
+  }
+  // Node-private (README, "Time, threads and faults"): the loop statistics since the start or
+  // the previous call, then counting starts again (bench/node_bench.py measures windows with it).
+  serve<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      private_nh, "loop_statistics",
+      [](const std_srvs::Trigger::Request&, std::string*) -> Query {
+        return [](ControlLoop::OnLoop& loop) {
+          core::ExecuteResult result;
+          result.success = true;
+          result.message = loop.takeLoopStatistics();
+          return result;
+        };
+      },
+      fillSuccessAndMessage<std_srvs::Trigger::Response>);
+}
+
+void LegInterface::shutdown() {
+  command_subscriber_.shutdown();
+  command_text_subscriber_.shutdown();
+  for (auto& service : services_) service.shutdown();
+}
+
+void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
+  core::MotionCommand command;
+  std::string error;
+  if (!fromRos(*msg, &command, &error)) {
+    ROS_WARN("leg/command rejected: %s", error.c_str());
+    loop_->post([tag = msg->tag, error](ControlLoop::OnLoop& loop) {
+      loop.reject(tag, "leg/command: " + error);
+    });
+    return;
+  }
+  loop_->post([command = std::move(command)](ControlLoop::OnLoop& loop) {
+    const core::ExecuteResult result = loop.execute(command);
+    if (!result.success) ROS_WARN("leg/command rejected: %s", result.message.c_str());
+  });
+}
+
+void LegInterface::onCommandText(const std_msgs::String::ConstPtr& msg) {
+  loop_->post([msg](ControlLoop::OnLoop& loop) {
+    const core::ExecuteResult result = loop.execute(std::string_view(msg->data));
+    if (!result.success) ROS_WARN("leg/command_text rejected: %s", result.message.c_str());
+  });
+}
+
+}  // namespace yamabico_leg

@@ -1,0 +1,58 @@
+// LegInterface: the subscribers and services of the leg (README, "Topics" and "Services"), each
+// turned into a task for the control loop. Topic callbacks post() and return; services call()
+// and wait for the result (up to ~request_timeout), all through one handler, serve().
+//
+// Classes: LegInterface. Threads: built (subscribing and advertising) and shut down on the main
+// thread; its callbacks run on the spinner threads (ros::AsyncSpinner) and touch nothing but the
+// ControlLoop's post() / call().
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <ros/node_handle.h>
+#include <ros/service_server.h>
+#include <ros/subscriber.h>
+#include <std_msgs/String.h>
+
+#include "control_loop.h"
+#include "yamabico_leg/MotionCommand.h"
+#include "yamabico_leg/core/leg_engine.h"
+
+namespace yamabico_leg {
+
+class LegInterface {
+ public:
+  // Subscribes leg/command and leg/command_text and advertises the leg/* services on `nh`, and
+  // the node-private ~loop_statistics on `private_nh`.
+  LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop);
+  ~LegInterface() { shutdown(); }
+  LegInterface(const LegInterface&) = delete;
+  LegInterface& operator=(const LegInterface&) = delete;
+
+  // No callback starts after this.
+  void shutdown();
+
+  // What a service asks of the control loop: its result, computed there.
+  using Query = std::function<core::ExecuteResult(ControlLoop::OnLoop&)>;
+
+ private:
+  // The one service handler: `parse` turns the request into a Query (or an empty one and
+  // `error`: refused before the loop sees it), the loop runs it, `fill` writes the response from
+  // the result (on a refusal or a timeout: success false and the reason).
+  template <class Request, class Response>
+  void serve(ros::NodeHandle& nh, const std::string& name,
+             std::function<Query(const Request&, std::string* error)> parse,
+             std::function<void(const core::ExecuteResult&, Response*)> fill);
+
+  void onCommand(const MotionCommand::ConstPtr& msg);
+  void onCommandText(const std_msgs::String::ConstPtr& msg);
+
+  ControlLoop* loop_;
+  ros::Subscriber command_subscriber_;
+  ros::Subscriber command_text_subscriber_;
+  std::vector<ros::ServiceServer> services_;
+};
+
+}  // namespace yamabico_leg

@@ -1,0 +1,49 @@
+// LegPublishers: one TickOutput to messages (README, "Topics"): /clock of a driven clock,
+// leg/reply, leg/status, odom, the odom -> base transform, joint_states, and, through its
+// PathVisualizer, leg/path and leg/markers. A slow subscriber holds up this thread only, never
+// the control loop.
+//
+// Classes: LegPublishers. Threads: built (advertising every topic) on the main thread, which
+// also sets the time origin before the publish thread starts; publish() on the publish thread
+// (`leg_publish`, the consumer of the TickOutputQueue) only.
+#pragma once
+
+#include <memory>
+
+#include <ros/node_handle.h>
+#include <ros/publisher.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "node_options.h"
+#include "path_visualizer.h"
+#include "tick_output.h"
+#include "time_origin.h"
+
+namespace yamabico_leg {
+
+class LegPublishers {
+ public:
+  // `clock_publisher`: /clock of a driven clock (empty otherwise). joint_states is advertised
+  // unless the driver publishes them itself.
+  LegPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states,
+                const ros::Publisher& clock_publisher);
+
+  // Main thread, before the publish thread starts.
+  void setTimeOrigin(const TimeOrigin& origin);
+
+  // Publish thread: every message of `output`, in the order of its fields.
+  void publish(TickOutput& output);
+
+ private:
+  const NodeOptions& options_;
+  TimeOrigin origin_;
+  ros::Publisher clock_publisher_;
+  ros::Publisher reply_publisher_;
+  ros::Publisher status_publisher_;
+  ros::Publisher odom_publisher_;
+  ros::Publisher joint_state_publisher_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  PathVisualizer path_visualizer_;
+};
+
+}  // namespace yamabico_leg
