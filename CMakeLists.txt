@@ -155,6 +155,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_ros_units yamabico_leg_ros)
   target_compile_definitions(test_ros_units PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
+  target_link_libraries(test_node_units yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
           joint_topic_driver fast_clock)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/${name}.test)

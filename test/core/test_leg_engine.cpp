@@ -53,10 +53,6 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-bool isFinal(Kind kind) {
-  return kind == Kind::kTerminated || kind == Kind::kCancelled || kind == Kind::kAborted;
-}
-
 // Hand-derived reference times and values shared by several tests.
 // gostraight in v from rest: T = v / a, distance during it v / 2 * T = v^2 / (2 a).
 double rampDistance(double v) { return v * v / (2.0 * kA); }

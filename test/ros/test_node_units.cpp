@@ -1,0 +1,342 @@
+// Unit tests of leg_node's units that need no ROS master: the clock rules and their schedule
+// arithmetic, the publish-rate gating, the prediction pacing, the two handoffs between threads
+// (HandoffQueue, RequestQueue), the travelled path and its markers, and the reply kinds of the
+// message. Expected values are worked out by hand in the comments.
+#include <pthread.h>
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "control_loop.h"
+#include "handoff_queue.h"
+#include "loop_clock.h"
+#include "message_conversions.h"
+#include "path_visualizer.h"
+#include "request_queue.h"
+#include "tick_output.h"
+
+namespace yamabico_leg {
+namespace {
+
+TEST(LoopClock, ModeFromUseSimTimeAndDriveClock) {
+  EXPECT_EQ(clockModeFor(false, false), ClockMode::kWall);
+  EXPECT_EQ(clockModeFor(false, true), ClockMode::kWall);  // drive_clock needs use_sim_time
+  EXPECT_EQ(clockModeFor(true, false), ClockMode::kSimulated);
+  EXPECT_EQ(clockModeFor(true, true), ClockMode::kDriven);
+}
+
+TEST(LoopClock, RulesOfTheThreeModes) {
+  const ClockRule wall = clockRule(ClockMode::kWall, 7.0);
+  EXPECT_FALSE(wall.follows_ros_time);
+  EXPECT_FALSE(wall.drives_clock);
+  EXPECT_EQ(wall.engine_per_wall, 1.0);  // the factor only speeds up a driven clock
+  const ClockRule simulated = clockRule(ClockMode::kSimulated, 7.0);
+  EXPECT_TRUE(simulated.follows_ros_time);
+  EXPECT_FALSE(simulated.drives_clock);
+  const ClockRule driven = clockRule(ClockMode::kDriven, 7.0);
+  EXPECT_FALSE(driven.follows_ros_time);
+  EXPECT_TRUE(driven.drives_clock);
+  EXPECT_EQ(driven.engine_per_wall, 7.0);
+  EXPECT_STREQ(driven.description, "simulated time, /clock driven by this node");
+}
+
+TEST(TickSchedule, WallClockWaitsTheRemainingTime) {
+  const TickSchedule schedule(clockRule(ClockMode::kWall, 1.0), 0.01);
+  EXPECT_FALSE(schedule.batchesTicks());
+  EXPECT_DOUBLE_EQ(schedule.wallSecondsToWait(-0.004), 0.004);
+  EXPECT_EQ(schedule.wallSecondsToWait(0.002), 0.0);
+  EXPECT_FALSE(schedule.isDue(-0.004));
+  EXPECT_FALSE(schedule.isDue(-1e-6));  // exact schedule: no slack
+  EXPECT_TRUE(schedule.isDue(0.0));
+  EXPECT_TRUE(schedule.isDue(0.003));
+}
+
+TEST(TickSchedule, DrivenClockWaitsEngineTimeOverTheFactor) {
+  // Factor 4: 4 ms of engine time early is 1 ms of wall time. Period 10 ms / 4 = 2.5 ms of wall
+  // time per tick, not under 0.1 ms: no batching.
+  const TickSchedule schedule(clockRule(ClockMode::kDriven, 4.0), 0.01);
+  EXPECT_FALSE(schedule.batchesTicks());
+  EXPECT_DOUBLE_EQ(schedule.wallSecondsToWait(-0.004), 0.001);
+  EXPECT_FALSE(schedule.isDue(-0.004));
+  EXPECT_TRUE(schedule.isDue(0.0));
+}
+
+TEST(TickSchedule, FastDrivenClockBatchesTicksWithinAMillisecond) {
+  // Factor 1000: a 10 ms period is 10 us of wall time (< 0.1 ms): the loop runs a tick at once
+  // when it is due within 1 ms of wall time, i.e. within 1 s of engine time.
+  const TickSchedule schedule(clockRule(ClockMode::kDriven, 1000.0), 0.01);
+  EXPECT_TRUE(schedule.batchesTicks());
+  EXPECT_DOUBLE_EQ(schedule.wallSecondsToWait(-0.5), 0.5e-3);
+  EXPECT_TRUE(schedule.isDue(-0.5));   // 0.5 ms of wall time ahead
+  EXPECT_FALSE(schedule.isDue(-2.0));  // 2 ms ahead: it sleeps
+}
+
+TEST(TickSchedule, SimulatedClockIsPolledEveryMillisecond) {
+  const TickSchedule schedule(clockRule(ClockMode::kSimulated, 1.0), 0.01);
+  EXPECT_FALSE(schedule.batchesTicks());
+  EXPECT_EQ(schedule.wallSecondsToWait(-5.0), 0.001);  // not 5 s: /clock may jump
+  EXPECT_EQ(schedule.wallSecondsToWait(-1e-9), 0.001);
+  EXPECT_FALSE(schedule.isDue(-1e-9));
+  EXPECT_TRUE(schedule.isDue(0.0));
+}
+
+TEST(TickSchedule, LateTicksAreSkippedUnlessTheClockIsOurs) {
+  const TickSchedule wall(clockRule(ClockMode::kWall, 1.0), 0.01);
+  // Up to 5 periods (50 ms) late: run the tick.
+  EXPECT_EQ(wall.onLate(10, 0.049).skip_to, 10u);
+  EXPECT_EQ(wall.onLate(10, 0.049).wall_origin_shift, 0.0);
+  // Tick 10 (t = 0.1 s) 63.5 ms late: it is now 0.1635 s, tick 16 is the next one to run.
+  EXPECT_EQ(wall.onLate(10, 0.0635).skip_to, 16u);
+  EXPECT_EQ(wall.onLate(10, 0.0635).wall_origin_shift, 0.0);
+  // The first tick is never skipped (the loop has only just started).
+  EXPECT_EQ(wall.onLate(0, 1.0).skip_to, 0u);
+  const TickSchedule simulated(clockRule(ClockMode::kSimulated, 1.0), 0.01);
+  EXPECT_EQ(simulated.onLate(10, 0.0635).skip_to, 16u);
+  // Driven at factor 2: 80 ms of engine time late is 40 ms of wall time; the schedule moves.
+  const TickSchedule driven(clockRule(ClockMode::kDriven, 2.0), 0.01);
+  const TickSchedule::LateTick late = driven.onLate(10, 0.08);
+  EXPECT_EQ(late.skip_to, 10u);
+  EXPECT_DOUBLE_EQ(late.wall_origin_shift, 0.04);
+}
+
+// The ticks k = 0 .. last (t = k / 100 s) on which `gate` lets a message through.
+std::vector<int> dueTicks(RateGate gate, int last) {
+  std::vector<int> due;
+  for (int k = 0; k <= last; ++k) {
+    if (gate.due(0.01 * k, 0.01)) due.push_back(k);
+  }
+  return due;
+}
+
+TEST(RateGate, DividesTheControlRate) {
+  // 20 Hz from 100 Hz: every fifth tick.
+  EXPECT_EQ(dueTicks(RateGate(20.0), 20), (std::vector<int>{0, 5, 10, 15, 20}));
+  // 30 Hz: the next instants are 1/30, 2/30, ... s; the tick at t publishes when
+  // t + 5 ms >= the instant: 0.0333 -> t = 0.03, 0.0667 -> 0.07, 0.1 -> 0.1, 0.1333 -> 0.13,
+  // 0.1667 -> 0.17, 0.2 -> 0.2.
+  EXPECT_EQ(dueTicks(RateGate(30.0), 20), (std::vector<int>{0, 3, 7, 10, 13, 17, 20}));
+  // Faster than the control rate: every tick.
+  EXPECT_EQ(dueTicks(RateGate(200.0), 4), (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
+TEST(RateGate, JumpsAheadAfterAGap) {
+  RateGate gate(30.0);
+  EXPECT_TRUE(gate.due(0.0, 0.01));
+  // One second without a tick: due at once, and the next instant is 1/30 s after it, not the
+  // 30 missed ones.
+  EXPECT_TRUE(gate.due(1.0, 0.01));
+  EXPECT_FALSE(gate.due(1.01, 0.01));
+  EXPECT_FALSE(gate.due(1.02, 0.01));
+  EXPECT_TRUE(gate.due(1.03, 0.01));  // 1.035 >= 1.0333
+}
+
+TEST(PredictionPacer, PredictsStaleQueuesAtMostEveryInterval) {
+  PredictionPacer pacer(0.2, 0.01);
+  EXPECT_TRUE(pacer.due(0.0));    // stale at start
+  EXPECT_FALSE(pacer.due(0.01));  // nothing changed since
+  pacer.markStale();
+  EXPECT_FALSE(pacer.due(0.1));  // 0.1 s after the last one: too soon
+  EXPECT_TRUE(pacer.due(0.2));
+  EXPECT_FALSE(pacer.due(0.5));
+}
+
+TEST(PredictionPacer, SlowPredictionsDoubleTheInterval) {
+  PredictionPacer pacer(0.2, 0.01);
+  EXPECT_FALSE(pacer.took(0.005));  // within a period
+  EXPECT_EQ(pacer.interval(), 0.2);
+  EXPECT_TRUE(pacer.took(0.03));  // 2 * max(0.2, 0.03)
+  EXPECT_DOUBLE_EQ(pacer.interval(), 0.4);
+  EXPECT_TRUE(pacer.took(0.3));  // 2 * max(0.4, 0.3)
+  EXPECT_DOUBLE_EQ(pacer.interval(), 0.8);
+  EXPECT_TRUE(pacer.took(6.0));  // 12, capped
+  EXPECT_EQ(pacer.interval(), 10.0);
+  EXPECT_FALSE(pacer.took(0.001));  // fast again: back to the minimum
+  EXPECT_EQ(pacer.interval(), 0.2);
+}
+
+TEST(PredictionPacer, TwoEmptyPredictionsInARowAreNoNews) {
+  PredictionPacer pacer(0.2, 0.01);
+  EXPECT_FALSE(pacer.isNews(true));  // nothing was shown before either
+  EXPECT_TRUE(pacer.isNews(false));
+  EXPECT_TRUE(pacer.isNews(false));
+  EXPECT_TRUE(pacer.isNews(true));  // clears the shown path
+  EXPECT_FALSE(pacer.isNews(true));
+}
+
+std::string currentThreadName() {
+  char name[16] = {};
+  pthread_getname_np(pthread_self(), name, sizeof(name));
+  return name;
+}
+
+TEST(HandoffQueue, ConsumerThreadGetsEveryItemInOrderAndStopDrains) {
+  std::vector<int> consumed;
+  std::string consumer_thread;
+  HandoffQueue<int> queue;
+  queue.start(
+      [&](int& item) {
+        consumed.push_back(item);
+        consumer_thread = currentThreadName();
+      },
+      "test_consumer");
+  for (int i = 0; i < 5; ++i) queue.push(i);
+  queue.flush();
+  queue.push(5);  // not flushed: stop() still hands it over
+  queue.push(6);
+  queue.stop();
+  EXPECT_EQ(consumed, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(consumer_thread, "test_consumer");
+  EXPECT_GE(queue.maxDepth(), 1u);
+  EXPECT_LE(queue.maxDepth(), 7u);
+}
+
+TEST(HandoffQueue, WaitBelowBlocksWhileTheConsumerIsBehind) {
+  std::promise<void> gate;
+  std::shared_future<void> open = gate.get_future().share();
+  HandoffQueue<int> queue;
+  queue.start([open](int&) { open.wait(); }, "test_slow");
+  queue.push(1);
+  queue.push(2);
+  queue.flush();
+  queue.waitBelow(3);  // two items in the queue or being consumed: returns at once
+  std::atomic<bool> below_one{false};
+  std::thread producer([&] {
+    queue.waitBelow(1);
+    below_one = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(below_one);  // the consumer is stuck on the first item
+  gate.set_value();
+  producer.join();
+  EXPECT_TRUE(below_one);
+  EXPECT_EQ(queue.maxDepth(), 2u);  // both were pushed before the consumer could finish one
+  queue.stop();
+}
+
+TEST(RequestQueue, PostedJobsRunOnTheConsumerThread) {
+  RequestQueue queue;
+  int runs = 0;
+  queue.post([&] { ++runs; });
+  queue.post([&] { ++runs; });
+  EXPECT_EQ(runs, 0);  // nothing runs before the consumer asks
+  queue.runAvailable(0.0);
+  EXPECT_EQ(runs, 2);
+}
+
+TEST(RequestQueue, CallWaitsForTheConsumer) {
+  RequestQueue queue;
+  std::atomic<bool> stop{false};
+  std::thread::id ran_on;
+  std::thread consumer([&] {
+    while (!stop) queue.runAvailable(0.01);
+  });
+  std::string error;
+  EXPECT_TRUE(queue.call([&] { ran_on = std::this_thread::get_id(); }, 5.0, &error)) << error;
+  EXPECT_EQ(ran_on, consumer.get_id());
+  stop = true;
+  consumer.join();
+}
+
+TEST(RequestQueue, CallThatTimesOutNeverRuns) {
+  RequestQueue queue;
+  int runs = 0;
+  std::string error;
+  EXPECT_FALSE(queue.call([&] { ++runs; }, 0.05, &error));
+  EXPECT_NE(error.find("did not take the request within"), std::string::npos) << error;
+  EXPECT_NE(error.find("nothing was done"), std::string::npos) << error;
+  queue.runAvailable(0.0);  // the consumer comes too late: the job is skipped
+  EXPECT_EQ(runs, 0);
+}
+
+core::PathSample sample(double x, double theta = 0.0, bool transient = false, bool start = false) {
+  core::PathSample s;
+  s.x = x;
+  s.theta = theta;
+  s.transient = transient;
+  s.command_start = start;
+  return s;
+}
+
+TEST(TravelledPath, KeepsSamplesThatShowAChange) {
+  TravelledPath path(100);
+  path.add({sample(0.0), sample(0.003),       // 3 mm: dropped
+            sample(0.006),                    // 6 mm from the last kept one
+            sample(0.007, 0.03),              // turned 0.03 rad
+            sample(0.008, 0.03, true),        // transient from here
+            sample(0.008, 0.03, true, true),  // a command starts
+            sample(0.009, 0.04, true)});      // 1 mm, 0.01 rad: dropped
+  ASSERT_EQ(path.samples().size(), 5u);
+  EXPECT_EQ(path.samples()[1].x, 0.006);
+  EXPECT_EQ(path.samples()[2].theta, 0.03);
+  EXPECT_TRUE(path.samples()[3].transient);
+  EXPECT_TRUE(path.samples()[4].command_start);
+}
+
+TEST(TravelledPath, DropsTheOldestBeyondMaxPoses) {
+  TravelledPath path(3);
+  path.add({sample(0.0), sample(0.1), sample(0.2), sample(0.3)});
+  ASSERT_EQ(path.samples().size(), 3u);
+  EXPECT_EQ(path.samples().front().x, 0.1);
+  TravelledPath at_least_two(-3);  // a nonsense maximum keeps two
+  at_least_two.add({sample(0.0), sample(0.1), sample(0.2)});
+  ASSERT_EQ(at_least_two.samples().size(), 2u);
+  EXPECT_EQ(at_least_two.samples().front().x, 0.1);
+}
+
+TEST(PathVisualizer, MarkersOfTravelledAndPredictedPaths) {
+  // s0 starts a command (an arrow), s0-s1 and s1-s2 are steady segments (s1 is steady; a
+  // segment takes the kind of its first sample), so there is no transient marker.
+  const std::deque<core::PathSample> travelled{sample(0.0, 0.0, false, true), sample(1.0),
+                                               sample(2.0, 0.0, true)};
+  const auto only_travelled =
+      PathVisualizer::buildMarkers(travelled, {sample(5.0)}, "odom", ros::Time(3.0));
+  ASSERT_EQ(only_travelled.markers.size(), 3u);  // a one-sample prediction draws nothing
+  EXPECT_EQ(only_travelled.markers[0].action, visualization_msgs::Marker::DELETEALL);
+  EXPECT_EQ(only_travelled.markers[1].ns, "command_starts");
+  EXPECT_EQ(only_travelled.markers[1].type, visualization_msgs::Marker::ARROW);
+  EXPECT_EQ(only_travelled.markers[2].ns, "travelled_steady");
+  ASSERT_EQ(only_travelled.markers[2].points.size(), 4u);
+  EXPECT_EQ(only_travelled.markers[2].points[1].x, 1.0);
+  EXPECT_EQ(only_travelled.markers[2].points[3].x, 2.0);
+  for (const auto& m : only_travelled.markers) {
+    EXPECT_EQ(m.header.frame_id, "odom");
+    EXPECT_EQ(m.header.stamp, ros::Time(3.0));
+  }
+
+  const auto with_prediction = PathVisualizer::buildMarkers(
+      travelled, {sample(5.0, 0.0, false, true), sample(6.0)}, "odom", ros::Time(3.0));
+  ASSERT_EQ(with_prediction.markers.size(), 5u);
+  EXPECT_EQ(with_prediction.markers[3].ns, "predicted");
+  EXPECT_EQ(with_prediction.markers[3].points.size(), 2u);
+  EXPECT_EQ(with_prediction.markers[4].ns, "predicted_starts");
+  EXPECT_EQ(with_prediction.markers[4].pose.position.x, 5.0);
+}
+
+TEST(ReplyKinds, NamesAndFinalityOfTheMessageKinds) {
+  EXPECT_STREQ(replyKindName(Reply::ACCEPTED), "ACCEPTED");
+  EXPECT_STREQ(replyKindName(Reply::TERMINATED), "TERMINATED");
+  EXPECT_STREQ(replyKindName(Reply::ERROR), "ERROR");
+  EXPECT_STREQ(replyKindName(8), "UNKNOWN");
+  EXPECT_EQ(replyKindFromRos(Reply::SIGNAL), core::Reply::Kind::kSignal);
+  EXPECT_FALSE(replyKindFromRos(8).has_value());
+  // Exactly TERMINATED (2), CANCELLED (3) and ABORTED (4) end a command.
+  const std::vector<bool> final_kinds{false, false, true, true, true, false, false, false, false};
+  for (uint8_t kind = 0; kind <= 8; ++kind) {
+    EXPECT_EQ(isFinalReply(kind), final_kinds[kind]) << static_cast<int>(kind);
+  }
+  EXPECT_TRUE(core::isFinal(core::Reply::Kind::kAborted));
+  EXPECT_FALSE(core::isFinal(core::Reply::Kind::kStarted));
+}
+
+}  // namespace
+}  // namespace yamabico_leg
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
