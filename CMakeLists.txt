@@ -78,6 +78,14 @@ set(YAMABICO_ROS_INCLUDES include src/ros ${catkin_INCLUDE_DIRS}
 add_library(yamabico_leg_ros
   src/ros/message_conversions.cpp
   src/ros/robot_geometry.cpp
+  src/ros/node_options.cpp
+  src/ros/loop_clock.cpp
+  src/ros/request_queue.cpp
+  src/ros/driver_tap.cpp
+  src/ros/control_loop.cpp
+  src/ros/leg_interface.cpp
+  src/ros/path_visualizer.cpp
+  src/ros/leg_publishers.cpp
   src/ros/leg_node.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
@@ -96,7 +104,7 @@ target_link_libraries(yamabico_leg_drivers yamabico_leg_core ${catkin_LIBRARIES}
 
 add_executable(leg_cmd src/tools/leg_cmd.cpp)
 target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
-target_link_libraries(leg_cmd ${catkin_LIBRARIES})
+target_link_libraries(leg_cmd yamabico_leg_ros ${catkin_LIBRARIES})
 add_dependencies(leg_cmd ${PROJECT_NAME}_generate_messages_cpp)
 
 # Every library (the core and yamabico_leg_config too: leg_node and leg_plan load them) and every
@@ -189,6 +197,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_ros_units yamabico_leg_ros)
   target_compile_definitions(test_ros_units PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
+  target_link_libraries(test_node_units yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
           joint_topic_driver fast_clock)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
