@@ -44,12 +44,16 @@ add_library(yamabico_leg_core
   src/core/transient_profiler.cpp
   src/core/event_locator.cpp
   src/core/leg_engine.cpp
+  # The one parameter schema (ROS-free), shared by leg_plan and leg_node.
+  src/params/parameter_schema.cpp
+  src/params/parameter_values.cpp
+  src/params/core_parameters.cpp
 )
 target_include_directories(yamabico_leg_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 
 # ---------------------------------------------------------------------------------------------
 # Tools without ROS.
-add_library(yamabico_leg_config src/tools/leg_config.cpp)
+add_library(yamabico_leg_config src/tools/leg_config.cpp src/tools/text_file.cpp)
 target_include_directories(yamabico_leg_config PUBLIC include)
 target_link_libraries(yamabico_leg_config yamabico_leg_core yaml-cpp)
 
@@ -72,6 +76,7 @@ add_library(yamabico_leg_ros
   src/ros/message_conversions.cpp
   src/ros/robot_geometry.cpp
   src/ros/leg_node.cpp
+  src/ros/ros_parameters.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
@@ -85,7 +90,7 @@ add_library(yamabico_leg_drivers
   src/ros/drivers/joint_topic_driver.cpp
 )
 target_include_directories(yamabico_leg_drivers PUBLIC ${YAMABICO_ROS_INCLUDES})
-target_link_libraries(yamabico_leg_drivers yamabico_leg_core ${catkin_LIBRARIES})
+target_link_libraries(yamabico_leg_drivers yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
 
 add_executable(leg_cmd src/tools/leg_cmd.cpp)
 target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
@@ -115,6 +120,11 @@ if(CATKIN_ENABLE_TESTING)
     test_paper_examples
     test_leg_engine_properties
   )
+  # The parameter schema's own tests (test/params/).
+  foreach(name test_parameter_schema test_parameter_values)
+    catkin_add_gtest(${name} test/params/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
+  endforeach()
   foreach(name ${YAMABICO_CORE_TESTS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/${name}.cpp)
       catkin_add_gtest(${name} test/core/${name}.cpp)
@@ -137,6 +147,13 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_leg_config PRIVATE
       PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
+  # config/default.yaml and the README's "Parameters" table against the schema; the text file
+  # reader of leg_plan.
+  foreach(name test_parameter_files test_text_file)
+    catkin_add_gtest(${name} test/tools/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_config yamabico_leg_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 # ROS tests: a plain gtest of the URDF geometry and the conversions, and rostests that start
@@ -145,6 +162,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(test_ros_units test/ros/test_ros_units.cpp)
   target_link_libraries(test_ros_units yamabico_leg_ros)
+  # The rosparam loader against leg_plan's YAML loader: same values, same messages (no master).
+  catkin_add_gtest(test_ros_parameters test/ros/test_ros_parameters.cpp)
+  target_include_directories(test_ros_parameters PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(test_ros_parameters yamabico_leg_ros yamabico_leg_config GTest::gtest_main)
   target_compile_definitions(test_ros_units PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction

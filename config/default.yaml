@@ -6,7 +6,10 @@
 # simulated driver are the one exception: they belong to the driver plugin, so they live in its
 # own sub-namespace ~simulator/ (the pluginlib convention, like costmap layers or ros_control
 # hardware). leg_plan names them simulator.NAME (or simulator/NAME) in --set and in messages.
-# SI units everywhere (REP-103): metres, seconds, radians, m/s.
+# SI units everywhere (REP-103): metres, seconds, radians, m/s. Every parameter, its range and
+# its owner are in the one schema, include/yamabico_leg/params/parameter_schema.h (README
+# "Parameters"); a test keeps this file equal to its defaults. YAML is read as rosparam reads it
+# (YAML 1.1): write a float with a '.' and a signed exponent (1.0e-3, not 1e-3), without quotes.
 
 # --- Geometry and limits of the leg (leg_node and leg_plan) ---------------------------------------
 tread: 0.36             # m, distance between the two wheel contact points (the paper's dt = tread/2)
@@ -18,7 +21,7 @@ transient: synchronized # synchronized: both wheels arrive together, the larger 
 control_rate: 100.0     # Hz, control period = 1 / control_rate (leg_plan --rate overrides it)
 fifo_capacity: 1024     # motion commands (the executing one and those waiting); larger: rejected
 
-# --- ROS interface (leg_node only; leg_plan knows and ignores them) -------------------------------
+# --- ROS interface (leg_node only; leg_plan checks them and ignores them) -------------------------
 odom_rate: 50.0                   # Hz, nav_msgs/Odometry on `odom` (and tf)
 status_rate: 20.0                 # Hz, yamabico_leg/LegStatus on `leg/status`
 odom_frame: odom                  # frame id of odometry (REP-105)
@@ -27,13 +30,31 @@ publish_tf: true                  # bool, broadcast odom_frame -> base_frame
 left_wheel_joint: left_wheel_joint    # URDF joint name, for sensor_msgs/JointState
 right_wheel_joint: right_wheel_joint  # URDF joint name, for sensor_msgs/JointState
 driver: yamabico_leg/KinematicSimulator  # pluginlib class of the yamabico_leg::WheelDriver
+path_rate: 2.0                    # Hz, leg/path and leg/markers
+path_max_poses: 20000             # travelled poses kept in leg/path (oldest dropped)
+prediction_horizon: 60.0          # s, how far ahead the predicted path of the queue goes
+prediction_step: 0.05             # s, time step of the predicted path
+prediction_min_interval: 0.2      # s of robot time between two predictions at most
+drive_clock: false                # with /use_sim_time: the node publishes /clock itself
+realtime_factor: 1.0              # simulated seconds per wall second when driving /clock
+request_timeout: 2.0              # s, how long a service waits for the control loop
+pose_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]   # x y z roll pitch yaw
+twist_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]  # of odom
 
-# --- Options of the yamabico_leg/KinematicSimulator driver (SPEC 6) -------------------------------
+# --- Options of the yamabico_leg/KinematicSimulator driver ------------------------------------
 # All zero: the ideal base (wheels follow the set-point profile exactly, exact encoders).
 simulator:
   motor_time_constant: 0.0  # s, first-order lag of each wheel's velocity; 0: none
   encoder_ticks_per_rev: 0  # ticks per wheel revolution (integer); 0: exact angles
-  left_radius_error: 0.0    # relative (unitless): true radius = wheel_radius * (1 + error)
-  right_radius_error: 0.0   # relative (unitless), same for the right wheel
-  slip_noise: 0.0           # relative (unitless) std. dev. of each wheel's slip per read; 0: none
+  left_radius_error: 0.0    # fraction in [-0.5, 0.5]: true radius = wheel_radius * (1 + error)
+  right_radius_error: 0.0   # fraction in [-0.5, 0.5], same for the right wheel
+  slip_noise: 0.0           # fraction in [0, 0.5]: std. dev. of each wheel's slip per read; 0: none
   seed: 1                   # integer, seed of the slip noise generator
+  fault_after: -1.0         # s, every encoder read after this instant fails (tests); -1: never
+
+# --- Options of the yamabico_leg/JointTopicDriver driver (topics relative to the node's namespace)
+joint_topic_driver:
+  left_command_topic: left_wheel_velocity_controller/command    # std_msgs/Float64, rad/s
+  right_command_topic: right_wheel_velocity_controller/command  # std_msgs/Float64, rad/s
+  joint_states_topic: joint_states  # sensor_msgs/JointState of the wheel joints
+  joint_states_timeout: 0.25        # s, older joint states fail the read (a driver fault)

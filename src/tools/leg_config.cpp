@@ -3,384 +3,208 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
+#include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <fstream>
-#include <functional>
+#include <cstdlib>
 #include <limits>
+#include <map>
+#include <regex>
 #include <sstream>
-#include <system_error>
+
+#include "yamabico_leg/params/core_parameters.h"
+#include "yamabico_leg/tools/text_file.h"
 
 namespace yamabico_leg {
 namespace tools {
 namespace {
 
-using core::LegParameters;
-using core::SimulatorOptions;
+using params::RawValue;
 
-constexpr const char* kSimulatorPrefix = "simulator.";
+// The YAML 1.1 resolvers of PyYAML, which rosparam uses to type a plain scalar (sexagesimal
+// numbers left out): what leg_node gets from `rosparam load`, leg_plan gets from the file.
+const std::regex kYamlNull("~|null|Null|NULL|");
+const std::regex kYamlTrue("yes|Yes|YES|true|True|TRUE|on|On|ON");
+const std::regex kYamlFalse("no|No|NO|false|False|FALSE|off|Off|OFF");
+const std::regex kYamlInteger(
+    "[-+]?0b[0-1_]+|[-+]?0[0-7_]+|[-+]?(0|[1-9][0-9_]*)|[-+]?0x[0-9a-fA-F_]+");
+const std::regex kYamlFloat(
+    "[-+]?([0-9][0-9_]*)\\.[0-9_]*([eE][-+][0-9]+)?|\\.[0-9_]+([eE][-+][0-9]+)?|"
+    "[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|NAN)");
 
-// Where a value comes from, for messages: "config/x.yaml" or "--set".
-struct Where {
-  std::string origin;
-  bool file = false;  // append " (line N)" from the node's mark
-  // Between the origin and a key: "config/x.yaml: tread: ...", "--set tread: ...".
-  const char* separator = ": ";
-  int line = -1;  // 0-based line of the key being read, when known
-};
-
-std::string lineSuffix(const Where& where, const YAML::Node& node) {
-  if (!where.file) return "";
-  const int line = where.line >= 0 ? where.line : node.Mark().line;
-  if (line < 0) return "";
-  return " (line " + std::to_string(line + 1) + ")";
+RawValue yamlInteger(std::string text) {
+  text.erase(std::remove(text.begin(), text.end(), '_'), text.end());
+  bool negative = false;
+  if (!text.empty() && (text[0] == '-' || text[0] == '+')) {
+    negative = text[0] == '-';
+    text.erase(0, 1);
+  }
+  int base = 10;
+  if (text.size() > 1 && text[0] == '0') {
+    if (text[1] == 'x') {
+      base = 16;
+      text.erase(0, 2);
+    } else if (text[1] == 'b') {
+      base = 2;
+      text.erase(0, 2);
+    } else {
+      base = 8;
+      text.erase(0, 1);
+    }
+  }
+  unsigned long long magnitude = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), magnitude, base);
+  if (result.ec != std::errc() || magnitude > static_cast<unsigned long long>(
+                                                  std::numeric_limits<long long>::max())) {
+    // Beyond 64 bits: still a number, only too large for any parameter.
+    return RawValue::ofDouble((negative ? -1.0 : 1.0) * std::strtod(text.c_str(), nullptr));
+  }
+  const long long value = static_cast<long long>(magnitude);
+  return RawValue::ofInteger(negative ? -value : value);
 }
 
-std::string describeNode(const YAML::Node& node) {
+RawValue yamlFloat(std::string text) {
+  text.erase(std::remove(text.begin(), text.end(), '_'), text.end());
+  std::string lower = text;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower.find(".nan") != std::string::npos) {
+    return RawValue::ofDouble(std::numeric_limits<double>::quiet_NaN());
+  }
+  if (lower.find(".inf") != std::string::npos) {
+    const double inf = std::numeric_limits<double>::infinity();
+    return RawValue::ofDouble(lower[0] == '-' ? -inf : inf);
+  }
+  return RawValue::ofDouble(std::strtod(text.c_str(), nullptr));
+}
+
+RawValue rawFromPlainScalar(const std::string& text) {
+  if (std::regex_match(text, kYamlNull)) return RawValue::nothing();
+  if (std::regex_match(text, kYamlTrue)) return RawValue::ofBoolean(true);
+  if (std::regex_match(text, kYamlFalse)) return RawValue::ofBoolean(false);
+  if (std::regex_match(text, kYamlInteger)) return yamlInteger(text);
+  if (std::regex_match(text, kYamlFloat)) return yamlFloat(text);
+  return RawValue::ofString(text);
+}
+
+// A YAML node as rosparam would store it on the parameter server.
+RawValue rawFromYaml(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null:
-      return "nothing";
-    case YAML::NodeType::Sequence:
-      return "a sequence";
+      return RawValue::nothing();
     case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Scalar:
-      return (node.Tag() == "!" ? "the quoted string '" : "'") + node.Scalar() + "'";
+      return RawValue::ofMap();
+    case YAML::NodeType::Sequence: {
+      std::vector<RawValue> items;
+      for (const YAML::Node& item : node) items.push_back(rawFromYaml(item));
+      return RawValue::ofList(std::move(items));
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string& tag = node.Tag();
+      if (tag == "?") return rawFromPlainScalar(node.Scalar());
+      if (tag == "!" || tag == "tag:yaml.org,2002:str") return RawValue::ofString(node.Scalar());
+      if (tag == "tag:yaml.org,2002:int") return yamlInteger(node.Scalar());
+      if (tag == "tag:yaml.org,2002:float") return yamlFloat(node.Scalar());
+      return RawValue::other("a value tagged '" + tag + "'");
+    }
     default:
-      return "an undefined value";
+      return RawValue::other("an undefined value");
   }
 }
 
-// Fails with "<origin>: <key>: expected <what>, got <node> (line N)".
-bool typeError(const Where& where, const std::string& key, const std::string& what,
-               const YAML::Node& node, std::string* error) {
-  *error = where.origin + where.separator + key + ": expected " + what + ", got " +
-           describeNode(node) + lineSuffix(where, node);
-  return false;
+bool isNamespace(const std::string& name) {
+  const auto& namespaces = params::parameterNamespaces();
+  return std::find(namespaces.begin(), namespaces.end(), name) != namespaces.end();
 }
 
-bool rangeError(const Where& where, const std::string& key, const std::string& rule,
-                const YAML::Node& node, std::string* error) {
-  *error = where.origin + where.separator + key + ": must be " + rule + ", got " + node.Scalar() +
-           lineSuffix(where, node);
-  return false;
-}
-
-// A plain (unquoted) scalar: what YAML, and therefore rosparam, reads as a number or a bool.
-bool plainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
-
-bool parseNumber(const YAML::Node& node, double* value) {
-  if (!plainScalar(node)) return false;
-  std::string text = node.Scalar();
-  if (!text.empty() && text[0] == '+') text.erase(0, 1);
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, *value);
-  return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
-}
-
-bool parseInteger(const YAML::Node& node, long long* value) {
-  if (!plainScalar(node)) return false;
-  std::string text = node.Scalar();
-  if (!text.empty() && text[0] == '+') text.erase(0, 1);
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, *value);
-  return result.ec == std::errc() && result.ptr == end;
-}
-
-bool parseBoolean(const YAML::Node& node, bool* value) {
-  if (!plainScalar(node)) return false;
-  std::string text = node.Scalar();
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (text == "true" || text == "yes" || text == "on") {
-    *value = true;
-    return true;
-  }
-  if (text == "false" || text == "no" || text == "off") {
-    *value = false;
-    return true;
-  }
-  return false;
-}
-
-// Reads a number that must satisfy `ok` (described by `rule`, e.g. "> 0").
-bool readNumber(const Where& where, const std::string& key, const YAML::Node& node,
-                const std::function<bool(double)>& ok, const std::string& rule, double* out,
-                std::string* error) {
-  double value = 0.0;
-  if (!parseNumber(node, &value)) return typeError(where, key, "a number", node, error);
-  if (!ok(value)) return rangeError(where, key, rule, node, error);
-  *out = value;
-  return true;
-}
-
-bool readInteger(const Where& where, const std::string& key, const YAML::Node& node, long long min,
-                 long long max, const std::string& rule, long long* out, std::string* error) {
-  long long value = 0;
-  if (!parseInteger(node, &value)) return typeError(where, key, "an integer", node, error);
-  if (value < min || value > max) return rangeError(where, key, rule, node, error);
-  *out = value;
-  return true;
-}
-
-bool positive(double v) { return v > 0.0; }
-bool nonNegative(double v) { return v >= 0.0; }
-
-struct KeyHandler {
-  ConfigKey key;
-  // Checks `node` and stores it into `config` (ROS-only keys: checks only).
-  std::function<bool(const Where&, const YAML::Node&, LegConfig*, std::string*)> apply;
-};
-
-KeyHandler numberKey(const std::string& name, double LegParameters::*field) {
-  return {{name, ConfigValueKind::kNumber, false},
-          [name, field](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-            return readNumber(w, name, n, positive, "> 0", &(c->leg.*field), e);
-          }};
-}
-
-KeyHandler simulatorNumberKey(const std::string& leaf, double SimulatorOptions::*field,
-                              const std::function<bool(double)>& ok, const std::string& rule) {
-  const std::string name = kSimulatorPrefix + leaf;
-  return {
-      {name, ConfigValueKind::kNumber, false},
-      [name, field, ok, rule](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-        return readNumber(w, name, n, ok, rule, &(c->simulator.*field), e);
-      }};
-}
-
-KeyHandler rosKey(const std::string& name, ConfigValueKind kind) {
-  return {
-      {name, kind, true},
-      [name, kind](const Where& w, const YAML::Node& n, LegConfig*, std::string* e) {
-        switch (kind) {
-          case ConfigValueKind::kNumber: {
-            double value = 0.0;
-            return parseNumber(n, &value) || typeError(w, name, "a number", n, e);
-          }
-          case ConfigValueKind::kInteger: {
-            long long value = 0;
-            return parseInteger(n, &value) || typeError(w, name, "an integer", n, e);
-          }
-          case ConfigValueKind::kNumberList: {
-            bool ok = n.IsSequence();
-            for (std::size_t i = 0; ok && i < n.size(); ++i) {
-              double value = 0.0;
-              ok = parseNumber(n[i], &value);
-            }
-            return ok || typeError(w, name, "a list of numbers", n, e);
-          }
-          case ConfigValueKind::kBoolean: {
-            bool value = false;
-            return parseBoolean(n, &value) || typeError(w, name, "a boolean (true or false)", n, e);
-          }
-          default:
-            return (n.IsScalar() && !n.Scalar().empty()) || typeError(w, name, "a string", n, e);
-        }
-      }};
-}
-
-const std::vector<KeyHandler>& handlers() {
-  static const std::vector<KeyHandler> table = [] {
-    std::vector<KeyHandler> t;
-    t.push_back(numberKey("tread", &LegParameters::tread));
-    t.push_back(numberKey("wheel_radius", &LegParameters::wheel_radius));
-    t.push_back(numberKey("max_wheel_speed", &LegParameters::max_wheel_speed));
-    t.push_back(numberKey("acceleration", &LegParameters::acceleration));
-    t.push_back({{"transient", ConfigValueKind::kTransientMode, false},
-                 [](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-                   const std::string what = "'synchronized' or 'independent'";
-                   if (!n.IsScalar()) return typeError(w, "transient", what, n, e);
-                   const auto mode = core::transientModeFromName(n.Scalar());
-                   if (!mode) return typeError(w, "transient", what, n, e);
-                   c->leg.transient = *mode;
-                   return true;
-                 }});
-    t.push_back(numberKey("control_rate", &LegParameters::control_rate));
-    t.push_back({{"fifo_capacity", ConfigValueKind::kInteger, false},
-                 [](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-                   long long value = 0;
-                   if (!readInteger(w, "fifo_capacity", n, 1, std::numeric_limits<long long>::max(),
-                                    ">= 1", &value, e)) {
-                     return false;
-                   }
-                   c->leg.fifo_capacity = static_cast<std::size_t>(value);
-                   return true;
-                 }});
-    t.push_back(rosKey("odom_rate", ConfigValueKind::kNumber));
-    t.push_back(rosKey("status_rate", ConfigValueKind::kNumber));
-    t.push_back(rosKey("odom_frame", ConfigValueKind::kString));
-    t.push_back(rosKey("base_frame", ConfigValueKind::kString));
-    t.push_back(rosKey("publish_tf", ConfigValueKind::kBoolean));
-    t.push_back(rosKey("left_wheel_joint", ConfigValueKind::kString));
-    t.push_back(rosKey("right_wheel_joint", ConfigValueKind::kString));
-    t.push_back(rosKey("driver", ConfigValueKind::kString));
-    // Further parameters of leg_node (src/ros/leg_node.cpp), with its own defaults.
-    t.push_back(rosKey("path_rate", ConfigValueKind::kNumber));
-    t.push_back(rosKey("path_max_poses", ConfigValueKind::kInteger));
-    t.push_back(rosKey("prediction_horizon", ConfigValueKind::kNumber));
-    t.push_back(rosKey("prediction_step", ConfigValueKind::kNumber));
-    t.push_back(rosKey("prediction_min_interval", ConfigValueKind::kNumber));
-    // SPEC 6: the node may drive /clock itself at realtime_factor under use_sim_time.
-    t.push_back(rosKey("drive_clock", ConfigValueKind::kBoolean));
-    t.push_back(rosKey("realtime_factor", ConfigValueKind::kNumber));
-    t.push_back(rosKey("request_timeout", ConfigValueKind::kNumber));
-    t.push_back(rosKey("pose_covariance_diagonal", ConfigValueKind::kNumberList));
-    t.push_back(rosKey("twist_covariance_diagonal", ConfigValueKind::kNumberList));
-    // The options of the other driver plugin shipped with the package (its own namespace).
-    t.push_back(rosKey("joint_topic_driver.joint_states_timeout", ConfigValueKind::kNumber));
-    t.push_back(simulatorNumberKey("motor_time_constant", &SimulatorOptions::motor_time_constant,
-                                   nonNegative, ">= 0"));
-    t.push_back({{"simulator.encoder_ticks_per_rev", ConfigValueKind::kInteger, false},
-                 [](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-                   long long value = 0;
-                   if (!readInteger(w, "simulator.encoder_ticks_per_rev", n, 0,
-                                    std::numeric_limits<int>::max(), ">= 0", &value, e)) {
-                     return false;
-                   }
-                   c->simulator.encoder_ticks_per_rev = static_cast<int>(value);
-                   return true;
-                 }});
-    auto above_minus_one = [](double v) { return v > -1.0; };
-    t.push_back(simulatorNumberKey("left_radius_error", &SimulatorOptions::left_radius_error,
-                                   above_minus_one, "> -1"));
-    t.push_back(simulatorNumberKey("right_radius_error", &SimulatorOptions::right_radius_error,
-                                   above_minus_one, "> -1"));
-    t.push_back(
-        simulatorNumberKey("slip_noise", &SimulatorOptions::slip_noise, nonNegative, ">= 0"));
-    t.push_back({{"simulator.seed", ConfigValueKind::kInteger, false},
-                 [](const Where& w, const YAML::Node& n, LegConfig* c, std::string* e) {
-                   long long value = 0;
-                   if (!readInteger(w, "simulator.seed", n, 0, std::numeric_limits<uint32_t>::max(),
-                                    "in [0, 4294967295]", &value, e)) {
-                     return false;
-                   }
-                   c->simulator.seed = static_cast<uint32_t>(value);
-                   return true;
-                 }});
-    // Fault injection of the node's simulator plugin (rostests); leg_plan has no driver faults.
-    t.push_back(rosKey("simulator.fault_after", ConfigValueKind::kNumber));
-    return t;
-  }();
-  return table;
-}
-
-const KeyHandler* findHandler(const std::string& name) {
-  for (const KeyHandler& handler : handlers()) {
-    if (handler.key.name == name) return &handler;
-  }
-  return nullptr;
-}
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string unknownKeyMessage(const Where& where, const std::string& name,
-                              const YAML::Node& key_node) {
-  std::string message = where.origin + ": unknown key '" + name + "'" + lineSuffix(where, key_node);
-  // Suggest the nearest known name, also matching a simulator option given without its map.
-  std::string best;
-  std::size_t best_distance = 4;
-  for (const KeyHandler& handler : handlers()) {
-    const std::string& full = handler.key.name;
-    std::size_t distance = editDistance(name, full);
-    const std::size_t dot = full.rfind('.');
-    if (dot != std::string::npos) {  // an option of a driver namespace given without its map
-      distance = std::min(distance, editDistance(name, full.substr(dot + 1)));
-    }
-    if (distance < best_distance) {
-      best_distance = distance;
-      best = full;
-    }
-  }
-  if (!best.empty()) {
-    message += "; did you mean '" + best + "'?";
-  } else {
-    message += "; known keys:";
-    for (const KeyHandler& handler : handlers()) message += " " + handler.key.name;
-  }
+std::string unknownKeyMessage(const std::string& name) {
+  std::string message = "unknown parameter '" + name.substr(0, 64) + "'";
+  const std::string suggestion = params::suggestParameter(name);
+  if (!suggestion.empty()) return message + "; did you mean '" + suggestion + "'?";
+  message += "; known parameters:";
+  for (const params::ParameterSpec& spec : params::parameterSchema()) message += " " + spec.name;
   return message;
 }
 
-// Accepts "simulator/NAME" (the ROS parameter path) as "simulator.NAME".
-std::string canonicalName(std::string name) {
-  std::replace(name.begin(), name.end(), '/', '.');
-  return name;
-}
+// Reads one YAML document's map into `config`, in file order.
+class YamlReader {
+ public:
+  YamlReader(const std::string& origin, LegConfig* config, std::string* error)
+      : origin_(origin), config_(config), error_(error) {}
 
-bool applyMap(const YAML::Node& map, const std::string& prefix, const Where& where,
-              LegConfig* config, std::string* error);
-
-bool applyNode(const std::string& name, const YAML::Node& key_node, const YAML::Node& value,
-               const Where& where, LegConfig* config, std::string* error) {
-  if (name == "simulator" || name == "joint_topic_driver") {  // driver plugin namespaces
-    if (value.IsNull()) return true;                          // an empty section
-    if (!value.IsMap()) {
-      return typeError(where, name,
-                       name == "simulator" ? "a map of the simulator's options"
-                                           : "a map of the driver's options",
-                       value, error);
+  bool readMap(const YAML::Node& map, const std::string& prefix) {
+    for (const auto& entry : map) {
+      const int line = entry.first.Mark().line + 1;
+      if (!entry.first.IsScalar()) {
+        return fail(line, "expected NAME: VALUE, got " + params::describeRawValue(
+                                                             rawFromYaml(entry.first)) +
+                              " as a key");
+      }
+      const std::string name =
+          params::canonicalParameterName(prefix + entry.first.Scalar());
+      const auto first = lines_.find(name);
+      if (first != lines_.end()) {
+        return fail(line, "duplicate key '" + name.substr(0, 64) + "' (first at line " +
+                              std::to_string(first->second) + ")");
+      }
+      lines_[name] = line;
+      if (isNamespace(name)) {  // a driver plugin's namespace
+        if (entry.second.IsNull()) continue;  // an empty section
+        if (!entry.second.IsMap()) {
+          return fail(line, name + " must be a map of the driver's parameters, got " +
+                                params::describeRawValue(rawFromYaml(entry.second)));
+        }
+        if (!readMap(entry.second, name + "/")) return false;
+        continue;
+      }
+      const params::ParameterSpec* spec = params::findParameter(name);
+      if (spec == nullptr) return fail(line, unknownKeyMessage(name));
+      std::string message;
+      const auto value = params::convertParameter(*spec, rawFromYaml(entry.second), &message);
+      if (!value) return fail(line, message);
+      config_->values.set(spec->name, *value);
     }
-    return applyMap(value, name + ".", where, config, error);
+    return true;
   }
-  const KeyHandler* handler = findHandler(name);
-  if (handler == nullptr) {
-    *error = unknownKeyMessage(where, name, key_node);
+
+  bool fail(int line, const std::string& message) {
+    *error_ = origin_ + ":" + std::to_string(line) + ": " + message;
     return false;
   }
-  return handler->apply(where, value, config, error);
-}
 
-bool applyMap(const YAML::Node& map, const std::string& prefix, const Where& where,
-              LegConfig* config, std::string* error) {
-  for (const auto& entry : map) {
-    if (!entry.first.IsScalar()) {
-      *error = where.origin + ": expected NAME: VALUE, got " + describeNode(entry.first) +
-               " as a key" + lineSuffix(where, entry.first);
-      return false;
-    }
-    const std::string name = canonicalName(prefix + entry.first.Scalar());
-    Where at_key = where;
-    at_key.line = entry.first.Mark().line;  // a null value's own mark is on the next line
-    if (!applyNode(name, entry.first, entry.second, at_key, config, error)) return false;
+ private:
+  std::string origin_;
+  LegConfig* config_;
+  std::string* error_;
+  std::map<std::string, int> lines_;  // full name -> line, for duplicates
+};
+
+// The 1-based line of the second document's start: its mark, else the last `---` line.
+int secondDocumentLine(const std::string& text, const YAML::Node& second) {
+  if (second.Mark().line >= 0) return second.Mark().line + 1;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  int found = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.compare(0, 3, "---") == 0) found = number;
   }
-  return true;
+  return found;
 }
 
 }  // namespace
 
-const std::vector<ConfigKey>& configKeys() {
-  static const std::vector<ConfigKey> keys = [] {
-    std::vector<ConfigKey> k;
-    for (const KeyHandler& handler : handlers()) k.push_back(handler.key);
-    return k;
-  }();
-  return keys;
+core::LegParameters LegConfig::leg() const { return params::toLegParameters(values); }
+core::SimulatorOptions LegConfig::simulator() const {
+  return params::toSimulatorOptions(values);
 }
 
-bool loadConfigText(const std::string& text, const std::string& origin, LegConfig* config,
+bool loadConfigText(const std::string& raw_text, const std::string& origin, LegConfig* config,
                     std::string* error) {
-  const Where where{origin, true};
-  YAML::Node root;
+  const std::string text = withoutByteOrderMark(raw_text);
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     *error = origin + ":" + std::to_string(e.mark.line + 1) + ":" +
              std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg;
@@ -389,13 +213,23 @@ bool loadConfigText(const std::string& text, const std::string& origin, LegConfi
     *error = origin + ": YAML error: " + e.what();
     return false;
   }
-  if (root.IsNull()) return true;  // an empty file changes nothing
+  YamlReader reader(origin, config, error);
+  if (documents.size() > 1) {
+    return reader.fail(secondDocumentLine(text, documents[1]),
+                       "a second YAML document: a parameter file holds one map of NAME: VALUE");
+  }
+  if (documents.empty() || documents[0].IsNull()) return true;  // an empty file changes nothing
+  const YAML::Node& root = documents[0];
   if (!root.IsMap()) {
-    *error = origin + ": expected a map of NAME: VALUE at the top level, got " + describeNode(root);
-    return false;
+    return reader.fail(root.Mark().line + 1,
+                       "expected a map of NAME: VALUE at the top level, got " +
+                           params::describeRawValue(rawFromYaml(root)));
   }
   try {
-    return applyMap(root, "", where, config, error);
+    return reader.readMap(root, "");
+  } catch (const params::ParameterError& e) {
+    *error = origin + ": " + e.what();
+    return false;
   } catch (const YAML::Exception& e) {
     *error = origin + ": YAML error: " + e.what();
     return false;
@@ -403,49 +237,59 @@ bool loadConfigText(const std::string& text, const std::string& origin, LegConfi
 }
 
 bool loadConfigFile(const std::string& path, LegConfig* config, std::string* error) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  if (file.bad()) {
-    *error = path + ": cannot read: " + std::strerror(errno);
-    return false;
-  }
-  return loadConfigText(text.str(), path, config, error);
+  std::string text;
+  if (!readTextFile(path, &text, error)) return false;
+  return loadConfigText(text, path, config, error);
 }
+
+namespace {
+
+// A --set VALUE typed as roslaunch types <param value="...">: true/false, int, float, string.
+RawValue rawFromCommandLine(const std::string& text) {
+  if (text.empty()) return RawValue::nothing();
+  std::string lower = text;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "true") return RawValue::ofBoolean(true);
+  if (lower == "false") return RawValue::ofBoolean(false);
+  const char* begin = text.data() + (text[0] == '+' ? 1 : 0);
+  const char* end = text.data() + text.size();
+  long long integer = 0;
+  const auto as_integer = std::from_chars(begin, end, integer);
+  if (as_integer.ec == std::errc() && as_integer.ptr == end) return RawValue::ofInteger(integer);
+  char* number_end = nullptr;
+  const double number = std::strtod(text.c_str(), &number_end);
+  if (number_end == text.c_str() + text.size() && !std::isspace(static_cast<unsigned char>(text[0]))) {
+    return RawValue::ofDouble(number);
+  }
+  return RawValue::ofString(text);
+}
+
+}  // namespace
 
 bool applyOverride(const std::string& assignment, LegConfig* config, std::string* error) {
   const std::size_t equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0) {
-    *error = "--set " + assignment + ": expected NAME=VALUE";
+    *error = "--set " + assignment.substr(0, 64) + ": expected NAME=VALUE";
     return false;
   }
-  const std::string name = canonicalName(assignment.substr(0, equals));
-  const std::string value_text = assignment.substr(equals + 1);
-  const Where where{"--set", false, " "};
-  YAML::Node value;
-  try {
-    value = YAML::Load(value_text);
-  } catch (const YAML::Exception& e) {
-    *error = "--set " + name + ": cannot read the value '" + value_text + "': " + e.what();
+  const std::string name = params::canonicalParameterName(assignment.substr(0, equals));
+  const params::ParameterSpec* spec = params::findParameter(name);
+  if (spec == nullptr) {
+    *error = "--set: " + unknownKeyMessage(name);
     return false;
   }
-  try {
-    return applyNode(name, YAML::Node(name), value, where, config, error);
-  } catch (const YAML::Exception& e) {
-    *error = "--set " + name + ": " + e.what();
+  std::string message;
+  const auto value =
+      params::convertParameter(*spec, rawFromCommandLine(assignment.substr(equals + 1)), &message);
+  if (!value) {
+    *error = "--set: " + message;
     return false;
   }
+  config->values.set(spec->name, *value);
+  return true;
 }
 
-std::string validateConfig(const LegConfig& config) {
-  const std::string leg = config.leg.validate();
-  if (!leg.empty()) return leg;
-  return config.simulator.validate();
-}
+std::string validateConfig(const LegConfig& config) { return config.values.checkTogether(); }
 
 }  // namespace tools
 }  // namespace yamabico_leg

@@ -37,6 +37,7 @@
 #include "yamabico_leg/core/leg_engine.h"
 #include "yamabico_leg/core/reply.h"
 #include "yamabico_leg/tools/leg_config.h"
+#include "yamabico_leg/tools/text_file.h"
 
 extern char** environ;
 
@@ -91,15 +92,11 @@ Json replyJson(const core::Reply& r) {
   return j;
 }
 
-std::string readText(const std::string& path) {
-  if (path == "-") {
-    return std::string(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw Failure{kExitUsage, "--file " + path + ": cannot open: " + std::strerror(errno)};
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
+std::string readSequence(const std::string& path) {
+  std::string text;
+  std::string error;
+  if (!readTextFile(path, &text, &error)) throw Failure{kExitUsage, "--file " + error};
+  return text;
 }
 
 bool isFile(const std::string& path) {
@@ -171,16 +168,75 @@ std::string formatDouble(double v) {
   return buffer;
 }
 
-void writeCsv(std::ofstream& csv, const std::string& path,
-              const std::vector<core::PathSample>& samples) {
-  csv << "t,x,y,theta,vr,vl,command_id,phase\n";
-  for (const core::PathSample& s : samples) {
-    csv << formatDouble(s.time) << ',' << formatDouble(s.x) << ',' << formatDouble(s.y) << ','
-        << formatDouble(s.theta) << ',' << formatDouble(s.vr) << ',' << formatDouble(s.vl) << ','
-        << s.command_id << ',' << (s.transient ? "transient" : "steady") << '\n';
+// Writes the path rows as they come, in time order, one row per instant and command: the rows of
+// a tick are held back only while a later tick may still add a row at the same instant (a command
+// that starts exactly at a tick), so memory stays bounded however long the run.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& path, const std::string& option) : path_(path), option_(option) {
+    file_.open(path);
+    if (!file_) {
+      throw Failure{kExitUsage, option_ + " " + path_ + ": cannot write: " + std::strerror(errno)};
+    }
+    file_ << "t,x,y,theta,vr,vl,command_id,phase\n";
   }
-  csv.close();
-  if (!csv) throw Failure{kExitInternal, "--csv " + path + ": write failed"};
+
+  // Adds the samples of the tick at `tick_time`; rows before it are final and written.
+  void add(std::vector<core::PathSample> batch, double tick_time) {
+    pending_.insert(pending_.end(), batch.begin(), batch.end());
+    std::stable_sort(
+        pending_.begin(), pending_.end(),
+        [](const core::PathSample& a, const core::PathSample& b) { return a.time < b.time; });
+    std::size_t written = 0;
+    while (written < pending_.size() && pending_[written].time < tick_time) {
+      write(pending_[written++]);
+    }
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(written));
+    check();
+  }
+
+  void close() {
+    for (const core::PathSample& s : pending_) write(s);
+    pending_.clear();
+    file_.close();
+    check();
+  }
+
+ private:
+  void write(const core::PathSample& s) {
+    // The same instant may come both as a tick and as a command start: keep one row.
+    if (has_last_ && s.time == last_time_ && s.command_id == last_command_) return;
+    has_last_ = true;
+    last_time_ = s.time;
+    last_command_ = s.command_id;
+    file_ << formatDouble(s.time) << ',' << formatDouble(s.x) << ',' << formatDouble(s.y) << ','
+          << formatDouble(s.theta) << ',' << formatDouble(s.vr) << ',' << formatDouble(s.vl) << ','
+          << s.command_id << ',' << (s.transient ? "transient" : "steady") << '\n';
+  }
+
+  void check() {
+    if (!file_) {
+      throw Failure{kExitInternal, option_ + " " + path_ + ": write failed: " +
+                                       std::strerror(errno ? errno : EIO)};
+    }
+  }
+
+  std::string path_;
+  std::string option_;
+  std::ofstream file_;
+  std::vector<core::PathSample> pending_;
+  bool has_last_ = false;
+  double last_time_ = 0.0;
+  uint32_t last_command_ = 0;
+};
+
+// Throws Failure{1} when standard output could not be written (a full disk, a closed pipe):
+// exit 0 must mean that every line arrived.
+void checkStdout() {
+  if (!std::cout) {
+    throw Failure{kExitInternal,
+                  std::string("cannot write to standard output: ") + std::strerror(errno ? errno : EIO)};
+  }
 }
 
 core::PathSample sampleFromStatus(double time, const core::LegVariables& s) {
@@ -207,21 +263,41 @@ struct Options {
   std::vector<std::string> text;
 };
 
+// More ticks than this are refused up front (at 100 Hz: 317 years of simulated time).
+constexpr double kMaxTicks = 1e12;
+
+// Every option, the configuration and the text are checked before anything is printed: on exit 2
+// standard output stays empty (README "leg_plan", exit status).
 int run(const Options& options) {
   // Configuration: built-in defaults (= config/default.yaml), the file, the overrides, --rate.
   LegConfig config;
   std::string error;
   if (!options.config_file.empty() && !loadConfigFile(options.config_file, &config, &error)) {
-    throw Failure{kExitUsage, error};
+    throw Failure{kExitUsage, "--config " + error};
   }
   for (const std::string& assignment : options.overrides) {
     if (!applyOverride(assignment, &config, &error)) throw Failure{kExitUsage, error};
   }
-  if (options.rate && std::isfinite(*options.rate) && *options.rate > 0.0) {
-    config.leg.control_rate = *options.rate;
+  if (options.rate) {
+    try {
+      config.values.set("control_rate", *options.rate);
+    } catch (const params::ParameterError& e) {
+      throw Failure{kExitUsage, std::string("--rate: ") + e.what()};
+    }
   }
   const std::string invalid = validateConfig(config);
   if (!invalid.empty()) throw Failure{kExitUsage, "invalid configuration: " + invalid};
+
+  const double rate = config.values.number("control_rate");
+  if (!std::isfinite(options.duration) || options.duration < 0.0) {
+    throw Failure{kExitUsage,
+                  "--duration must be a number >= 0, got " + formatDouble(options.duration)};
+  }
+  if (options.duration * rate > kMaxTicks) {
+    throw Failure{kExitUsage, "--duration " + formatDouble(options.duration) + " at " +
+                                  formatDouble(rate) + " Hz is too many control ticks (at most " +
+                                  formatDouble(kMaxTicks) + ")"};
+  }
 
   // The command sequence.
   if (options.text.empty() == options.file.empty()) {
@@ -230,24 +306,18 @@ int run(const Options& options) {
   std::string text;
   std::string origin;
   if (!options.file.empty()) {
-    text = readText(options.file);
+    text = readSequence(options.file);
     origin = options.file == "-" ? "<stdin>" : options.file;
   } else {
     for (const std::string& part : options.text) text += (text.empty() ? "" : " ") + part;
-  }
-  if (!std::isfinite(options.duration) || options.duration < 0.0) {
-    throw Failure{kExitUsage,
-                  "--duration must be a number >= 0, got " + formatDouble(options.duration)};
-  }
-  if (options.rate && !(std::isfinite(*options.rate) && *options.rate > 0.0)) {
-    throw Failure{kExitUsage, "--rate must be a number > 0, got " + formatDouble(*options.rate)};
   }
 
   std::optional<core::KinematicSimulator> simulator;
   std::optional<core::LegEngine> engine;
   try {
-    simulator.emplace(config.leg.tread, config.leg.wheel_radius, config.simulator);
-    engine.emplace(config.leg, &*simulator);
+    const core::LegParameters leg = config.leg();
+    simulator.emplace(leg.tread, leg.wheel_radius, config.simulator());
+    engine.emplace(leg, &*simulator);
   } catch (const std::invalid_argument& e) {
     throw Failure{kExitUsage, std::string("invalid configuration: ") + e.what()};
   }
@@ -259,13 +329,6 @@ int run(const Options& options) {
   }
 
   // Outputs are checked before anything runs (tick 0).
-  std::ofstream csv_file;
-  if (!options.csv.empty()) {
-    csv_file.open(options.csv);
-    if (!csv_file) {
-      throw Failure{kExitUsage, "--csv " + options.csv + ": cannot write: " + std::strerror(errno)};
-    }
-  }
   if (!options.plot.empty()) {
     const std::string dir = directoryOf(options.plot);
     if (::access(dir.c_str(), W_OK) != 0) {
@@ -273,22 +336,36 @@ int run(const Options& options) {
                                     std::strerror(errno)};
     }
   }
+  std::string csv_path = options.csv;
+  std::string temporary;
+  if (csv_path.empty() && !options.plot.empty()) {
+    const char* tmpdir = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/leg_plan_XXXXXX";
+    std::vector<char> name(pattern.begin(), pattern.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) throw Failure{kExitInternal, "cannot create a temporary CSV file"};
+    ::close(fd);
+    temporary = csv_path = name.data();
+  }
+  struct RemoveTemporary {
+    const std::string& path;
+    ~RemoveTemporary() {
+      if (!path.empty()) std::remove(path.c_str());
+    }
+  } remove_temporary{temporary};
+  std::optional<CsvWriter> csv;
+  if (!csv_path.empty()) csv.emplace(csv_path, temporary.empty() ? "--csv" : "temporary CSV");
 
-  std::vector<core::PathSample> samples;
-  const bool want_path = !options.csv.empty() || !options.plot.empty();
   auto drain = [&]() {
     for (const core::Reply& reply : engine->takeReplies()) {
       std::cout << replyJson(reply).dump() << '\n';
     }
+    checkStdout();
   };
   drain();
 
   // Ticks at t_k = k / rate, computed, not accumulated.
-  const double rate = config.leg.control_rate;
-  if (options.duration * rate > 1e12) {
-    throw Failure{kExitUsage, "--duration " + formatDouble(options.duration) + " at " +
-                                  formatDouble(rate) + " Hz is too many control ticks"};
-  }
   const long long last_tick = static_cast<long long>(std::floor(options.duration * rate + 1e-9));
   double t = 0.0;
   std::string reason = "duration";
@@ -296,14 +373,12 @@ int run(const Options& options) {
     t = static_cast<double>(k) / rate;
     engine->tick(t);
     drain();
-    if (want_path) {
-      std::vector<core::PathSample> batch = engine->takePathSamples();
+    std::vector<core::PathSample> batch = engine->takePathSamples();  // taken: bounded memory
+    if (csv) {
       const bool has_tick_sample = std::any_of(
           batch.begin(), batch.end(), [t](const core::PathSample& s) { return s.time == t; });
       if (!has_tick_sample) batch.push_back(sampleFromStatus(t, engine->status()));
-      samples.insert(samples.end(), batch.begin(), batch.end());
-    } else {
-      engine->takePathSamples();  // keep the engine's buffer from growing
+      csv->add(std::move(batch), t);
     }
     if (!engine->busy() && engine->atRest()) {
       reason = "done";
@@ -318,46 +393,14 @@ int run(const Options& options) {
   end["status"] = statusJson(engine->status());
   std::cout << end.dump() << '\n';
   std::cout.flush();
+  checkStdout();
 
-  if (want_path) {
-    std::stable_sort(
-        samples.begin(), samples.end(),
-        [](const core::PathSample& a, const core::PathSample& b) { return a.time < b.time; });
-    // The same instant may come both as a tick and as a command start: keep one row.
-    samples.erase(std::unique(samples.begin(), samples.end(),
-                              [](const core::PathSample& a, const core::PathSample& b) {
-                                return a.time == b.time && a.command_id == b.command_id;
-                              }),
-                  samples.end());
-  }
-  std::string csv_path = options.csv;
-  std::string temporary;
-  if (csv_path.empty() && !options.plot.empty()) {
-    const char* tmpdir = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/leg_plan_XXXXXX";
-    std::vector<char> name(pattern.begin(), pattern.end());
-    name.push_back('\0');
-    const int fd = ::mkstemp(name.data());
-    if (fd < 0) throw Failure{kExitInternal, "cannot create a temporary CSV file"};
-    ::close(fd);
-    temporary = csv_path = name.data();
-  }
-  if (!temporary.empty()) {
-    csv_file.open(temporary);
-    if (!csv_file) throw Failure{kExitInternal, "cannot write the temporary CSV " + temporary};
-  }
-  if (!csv_path.empty()) writeCsv(csv_file, csv_path, samples);
+  if (csv) csv->close();
   if (!options.plot.empty()) {
     std::string title = options.plot;
     const std::size_t slash = title.rfind('/');
     if (slash != std::string::npos) title = title.substr(slash + 1);
-    try {
-      runPython({findPlotScript(), csv_path, options.plot, "--title", title});
-    } catch (...) {
-      if (!temporary.empty()) std::remove(temporary.c_str());
-      throw;
-    }
-    if (!temporary.empty()) std::remove(temporary.c_str());
+    runPython({findPlotScript(), csv_path, options.plot, "--title", title});
   }
   return kExitOk;
 }
@@ -397,7 +440,7 @@ int main(int argc, char** argv) {
                                      "read the sequence from FILE (- for "
                                      "standard input)")
                           ->type_name("FILE");
-  CLI::Option* text = app.add_option("TEXT", options.text, "the command sequence (SPEC section 3)");
+  CLI::Option* text = app.add_option("TEXT", options.text, "the command sequence (README \"The command language\")");
   file->excludes(text);
 
   try {
@@ -409,7 +452,10 @@ int main(int argc, char** argv) {
   if (rate_option->count() > 0) options.rate = rate;
 
   try {
-    return yamabico_leg::tools::run(options);
+    const int code = yamabico_leg::tools::run(options);
+    std::cout.flush();
+    if (!std::cout) throw Failure{1, "cannot write to standard output"};
+    return code;
   } catch (const Failure& failure) {
     std::cout.flush();
     std::cerr << "leg_plan: " << failure.message << std::endl;

@@ -1,58 +1,49 @@
-// The parameters of the leg and of the kinematic simulator, read from the YAML file that leg_node
-// also reads (config/default.yaml) and from NAME=VALUE overrides (leg_plan --set). ROS-free: the
-// standard library, yaml-cpp and the core.
+// The parameters of leg_plan, read from the YAML file that leg_node also reads
+// (config/default.yaml) and from NAME=VALUE overrides (leg_plan --set), checked by the one
+// parameter schema (yamabico_leg/params/parameter_schema.h), so that leg_plan accepts and rejects
+// exactly what leg_node does, with the same message. ROS-free: the standard library, yaml-cpp
+// and the core.
 //
-// Keys are flat (ROS private parameters), except the simulator's options, which live in the
-// `simulator:` map (the driver plugin's own namespace, ~simulator/NAME for the node); their full
-// names are `simulator.NAME` (`simulator/NAME` is accepted too). The ROS-only keys (odom_rate,
-// frames, joints, driver, ...) are known and checked for their type, then ignored. Any other key is
-// an error.
+// The YAML is typed as rosparam types it (YAML 1.1): `1.0e-3` is a number but `1e-3` and "0.5"
+// are strings, yes/no/on/off are booleans. Keys are flat, except the drivers' options, which live
+// in their namespace maps (`simulator:`, `joint_topic_driver:`); their full names are
+// `simulator/NAME` (`simulator.NAME` is accepted too). Every parameter of the schema is known and
+// checked (the node's and JointTopicDriver's too, which leg_plan then ignores); any other key, a
+// duplicated key or a second YAML document is an error.
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/leg_parameters.h"
+#include "yamabico_leg/params/parameter_values.h"
 
 namespace yamabico_leg {
 namespace tools {
 
 struct LegConfig {
-  core::LegParameters leg;
-  core::SimulatorOptions simulator;
+  params::ParameterValues values{params::kAllOwners};  // every parameter, defaults first
+
+  core::LegParameters leg() const;
+  core::SimulatorOptions simulator() const;
 };
 
-// What kind of value a key takes.
-enum class ConfigValueKind { kNumber, kInteger, kBoolean, kString, kTransientMode, kNumberList };
-
-struct ConfigKey {
-  std::string name;  // full name: "tread", "simulator.slip_noise"
-  ConfigValueKind kind;
-  bool ros_only;  // read by leg_node only; leg_plan checks its type and ignores it
-};
-
-// Every known key, in the order of config/default.yaml. A parameter that leg_node reads must be
-// listed here (as ROS-only when leg_plan has no use for it), or the shared file is rejected.
-const std::vector<ConfigKey>& configKeys();
-
-// Reads a YAML file (a map of NAME: VALUE, with the simulator's options in `simulator:`) over
-// `config`: keys missing from the file keep their value. False and `error` ("config/x.yaml:
-// acceleration: expected a number, got 'fast' (line 5)") on an unreadable file, a YAML syntax
-// error, an unknown key, a value of the wrong type or out of range. `config` may be partly updated
-// then.
+// Reads a YAML file over `config`: keys missing from the file keep their value. False and
+// `error` as "FILE:LINE: MESSAGE" ("config/x.yaml:5: acceleration must be in [0.001, 100]
+// m/s^2, got 1000") on an unreadable file or a directory, a YAML syntax error, an unknown or
+// duplicated key, a second document, a bad value. `config` may be partly updated then.
 bool loadConfigFile(const std::string& path, LegConfig* config, std::string* error);
 // The same for YAML text; `origin` names it in messages (a file name).
 bool loadConfigText(const std::string& text, const std::string& origin, LegConfig* config,
                     std::string* error);
 
-// Applies one "NAME=VALUE" assignment (VALUE is read as a YAML scalar, so `transient=independent`,
-// `acceleration=1`, `simulator.seed=7`). False and `error` ("--set acceleration: expected a
-// number, got 'fast'") on a malformed assignment, an unknown key or a bad value.
+// Applies one "NAME=VALUE" assignment. VALUE is typed as roslaunch types a <param value=...>:
+// true/false, an integer, a number (1e308 too), else a string. False and `error` ("--set:
+// acceleration must be a number in [0.001, 100] m/s^2, got the string 'fast'") on a malformed
+// assignment, an unknown key or a bad value.
 bool applyOverride(const std::string& assignment, LegConfig* config, std::string* error);
 
-// The checks of the core on the whole configuration (LegParameters::validate and
-// SimulatorOptions::validate). Empty when valid.
+// The rules between parameters (params::ParameterValues::checkTogether). Empty when valid.
 std::string validateConfig(const LegConfig& config);
 
 }  // namespace tools

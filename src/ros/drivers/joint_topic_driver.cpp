@@ -2,11 +2,9 @@
 // velocity commands (rad/s) and report sensor_msgs/JointState, as ros_control's
 // velocity_controllers/JointVelocityController with joint_state_controller, or a Gazebo plugin, do.
 // Parameters in the node's ~joint_topic_driver/ namespace (topics relative to the node's
-// namespace):
-//   left_command_topic  (default left_wheel_velocity_controller/command)
-//   right_command_topic (default right_wheel_velocity_controller/command)
-//   joint_states_topic  (default joint_states)
-//   joint_states_timeout (s, default 0.25): a wheel whose last JointState is older fails the read
+// namespace; defaults and ranges in the parameter schema, params/parameter_schema.h):
+//   left_command_topic, right_command_topic, joint_states_topic,
+//   joint_states_timeout (s): a wheel whose last JointState is older fails the read
 // The joint names are the node's ~left_wheel_joint and ~right_wheel_joint.
 // Without velocities in the JointState, the velocity is the difference of successive positions.
 // The angles read are those of the last JointState carried forward to the read instant at its
@@ -20,6 +18,7 @@
 #include <std_msgs/Float64.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "ros_parameters.h"
 #include "yamabico_leg/wheel_driver.h"
 
 namespace yamabico_leg {
@@ -30,23 +29,20 @@ class JointTopicDriver : public WheelDriver {
 
   bool init(ros::NodeHandle& nh, ros::NodeHandle& driver_nh,
             const core::LegParameters& /*parameters*/, std::string* error) override {
-    ros::NodeHandle node_private_nh("~");
-    node_private_nh.param<std::string>("left_wheel_joint", left_.name, "left_wheel_joint");
-    node_private_nh.param<std::string>("right_wheel_joint", right_.name, "right_wheel_joint");
+    // The schema's checks (ros_parameters.h): the same ranges and messages as leg_plan. The
+    // joint names are the node's own ~left_wheel_joint and ~right_wheel_joint.
     std::string left_topic, right_topic, states_topic;
-    driver_nh.param<std::string>("left_command_topic", left_topic,
-                                 "left_wheel_velocity_controller/command");
-    driver_nh.param<std::string>("right_command_topic", right_topic,
-                                 "right_wheel_velocity_controller/command");
-    driver_nh.param<std::string>("joint_states_topic", states_topic, "joint_states");
-    driver_nh.param("joint_states_timeout", timeout_, 0.25);
-    if (!(timeout_ > 0.0)) {
-      *error =
-          "JointTopicDriver: ~joint_states_timeout must be > 0, got " + std::to_string(timeout_);
-      return false;
-    }
-    if (left_.name == right_.name) {
-      *error = "JointTopicDriver: the two wheel joints have the same name '" + left_.name + "'";
+    try {
+      const params::ParameterValues values = loadRosParameters(
+          privateNamespaceOf(driver_nh, parameterNamespace()), params::kJointTopicDriver);
+      left_.name = values.text("left_wheel_joint");
+      right_.name = values.text("right_wheel_joint");
+      left_topic = values.text("joint_topic_driver/left_command_topic");
+      right_topic = values.text("joint_topic_driver/right_command_topic");
+      states_topic = values.text("joint_topic_driver/joint_states_topic");
+      timeout_ = values.number("joint_topic_driver/joint_states_timeout");
+    } catch (const params::ParameterError& e) {
+      *error = std::string("JointTopicDriver: ") + e.what();
       return false;
     }
     left_publisher_ = nh.advertise<std_msgs::Float64>(left_topic, 10);

@@ -1,5 +1,6 @@
-// Plugin yamabico_leg/KinematicSimulator: the core's simulated base (SPEC 6) behind the pluginlib
-// interface. Its options are parameters in the node's ~simulator/ namespace (config/default.yaml):
+// Plugin yamabico_leg/KinematicSimulator: the core's simulated base (README "Parameters") behind
+// the pluginlib interface. Its options are parameters in the node's ~simulator/ namespace
+// (config/default.yaml), read and checked by the parameter schema (ros_parameters.h):
 //   motor_time_constant (s), encoder_ticks_per_rev, left_radius_error, right_radius_error,
 //   slip_noise, seed.
 // Fault injection for tests: the service ~simulator/inject_fault (std_srvs/Trigger) makes the
@@ -12,7 +13,9 @@
 #include <std_srvs/Trigger.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "ros_parameters.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
+#include "yamabico_leg/params/core_parameters.h"
 #include "yamabico_leg/wheel_driver.h"
 
 namespace yamabico_leg {
@@ -23,21 +26,15 @@ class KinematicSimulatorDriver : public WheelDriver {
 
   bool init(ros::NodeHandle& /*nh*/, ros::NodeHandle& driver_nh,
             const core::LegParameters& parameters, std::string* error) override {
+    // The schema's checks (ros_parameters.h): the same ranges and messages as leg_plan.
     core::SimulatorOptions options;
-    driver_nh.param("motor_time_constant", options.motor_time_constant,
-                    options.motor_time_constant);
-    driver_nh.param("encoder_ticks_per_rev", options.encoder_ticks_per_rev,
-                    options.encoder_ticks_per_rev);
-    driver_nh.param("left_radius_error", options.left_radius_error, options.left_radius_error);
-    driver_nh.param("right_radius_error", options.right_radius_error, options.right_radius_error);
-    driver_nh.param("slip_noise", options.slip_noise, options.slip_noise);
-    int seed = static_cast<int>(options.seed);
-    driver_nh.param("seed", seed, seed);
-    options.seed = static_cast<uint32_t>(seed);
-    driver_nh.param("fault_after", fault_after_, -1.0);
-    const std::string problem = options.validate();
-    if (!problem.empty()) {
-      *error = "KinematicSimulator: " + problem;
+    try {
+      const params::ParameterValues values = loadRosParameters(
+          privateNamespaceOf(driver_nh, parameterNamespace()), params::kSimulator);
+      options = params::toSimulatorOptions(values);
+      fault_after_ = values.number("simulator/fault_after");
+    } catch (const params::ParameterError& e) {
+      *error = std::string("KinematicSimulator: ") + e.what();
       return false;
     }
     simulator_ = std::make_unique<core::KinematicSimulator>(parameters.tread,

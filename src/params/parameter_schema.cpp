@@ -1,0 +1,331 @@
+#include "yamabico_leg/params/parameter_schema.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace yamabico_leg {
+namespace params {
+namespace {
+
+ParameterSpec make(std::string name, ParameterType type, ParameterValue default_value,
+                   std::string unit) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.type = type;
+  s.default_value = std::move(default_value);
+  s.unit = std::move(unit);
+  return s;
+}
+
+ParameterSpec number(std::string name, double default_value, std::string unit, double min,
+                     double max, Owners owners, std::string doc, bool min_open = false) {
+  ParameterSpec s = make(std::move(name), ParameterType::kNumber, default_value, std::move(unit));
+  s.min = min;
+  s.max = max;
+  s.min_open = min_open;
+  s.owners = owners;
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec integer(std::string name, long long default_value, std::string unit, double min,
+                      double max, Owners owners, std::string doc) {
+  ParameterSpec s = make(std::move(name), ParameterType::kInteger, default_value, std::move(unit));
+  s.min = min;
+  s.max = max;
+  s.owners = owners;
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec boolean(std::string name, bool default_value, Owners owners, std::string doc) {
+  ParameterSpec s = make(std::move(name), ParameterType::kBoolean, default_value, "");
+  s.owners = owners;
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec text(std::string name, std::string default_value, StringRule rule, Owners owners,
+                   std::string doc) {
+  ParameterSpec s = make(std::move(name), ParameterType::kString, std::move(default_value), "");
+  s.string_rule = rule;
+  s.owners = owners;
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec covariance(std::string name, std::string doc) {
+  ParameterSpec s = make(std::move(name), ParameterType::kNumberList,
+                  std::vector<double>{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-3}, "");
+  s.min = 0.0;
+  s.max = 1e9;
+  s.list_size = 6;
+  s.owners = kNode;
+  s.doc = std::move(doc);
+  return s;
+}
+
+std::vector<ParameterSpec> buildSchema() {
+  std::vector<ParameterSpec> t;
+  // --- The leg (core::LegParameters): leg_plan and leg_node.
+  t.push_back(number("tread", 0.36, "m", 0.01, 10.0, kCore,
+                     "distance between the wheel contact points (the paper's dt = tread / 2); "
+                     "1 cm to 10 m keeps the turn rate (vr - vl) / tread finite"));
+  t.push_back(number("wheel_radius", 0.05, "m", 0.001, 2.0, kCore,
+                     "nominal wheel radius (leg_node reads it from robot_description when unset); "
+                     "wheel angles are distances / radius"));
+  t.push_back(number("max_wheel_speed", 1.0, "m/s", 0.001, 100.0, kCore,
+                     "wheel surface speed limit; larger targets are scaled down together"));
+  t.push_back(number("acceleration", 0.5, "m/s^2", 0.001, 100.0, kCore,
+                     "wheel surface acceleration in transients (paper 2.2.1); below 1 mm/s^2 a "
+                     "transient to 1 m/s lasts over 15 min, above 100 m/s^2 no drive follows"));
+  {
+    ParameterSpec s = make("transient", ParameterType::kChoice, std::string("synchronized"), "");
+    s.choices = {"synchronized", "independent"};
+    s.owners = kCore;
+    s.doc =
+        "synchronized: both wheels arrive together, the larger change uses acceleration; "
+        "independent: each wheel uses acceleration";
+    t.push_back(s);
+  }
+  t.push_back(number("control_rate", 100.0, "Hz", 1.0, 10000.0, kCore,
+                     "control period = 1 / control_rate (leg_plan --rate overrides it); at most "
+                     "10 kHz, what a ROS timer and the engine's per-tick work can hold"));
+  t.push_back(integer("fifo_capacity", 1024, "commands", 1, 1000000, kCore,
+                      "motion commands (the executing one and those waiting); more are rejected"));
+  // --- leg_node.
+  t.push_back(number("odom_rate", 50.0, "Hz", 0.1, 10000.0, kNode,
+                     "nav_msgs/Odometry on odom and tf (published on control ticks)"));
+  t.push_back(number("status_rate", 20.0, "Hz", 0.1, 10000.0, kNode,
+                     "yamabico_leg/LegStatus on leg/status (published on control ticks)"));
+  t.push_back(text("odom_frame", "odom", StringRule::kFrameId, kNode,
+                   "frame id of odometry (REP-105)"));
+  t.push_back(text("base_frame", "base_link", StringRule::kFrameId, kNode,
+                   "child frame id of odometry (REP-105); differs from odom_frame"));
+  t.push_back(boolean("publish_tf", true, kNode, "broadcast odom_frame -> base_frame"));
+  t.push_back(text("left_wheel_joint", "left_wheel_joint", StringRule::kNonEmpty,
+                   kNode | kJointTopicDriver,
+                   "URDF joint of the left wheel (joint_states, robot_description)"));
+  t.push_back(text("right_wheel_joint", "right_wheel_joint", StringRule::kNonEmpty,
+                   kNode | kJointTopicDriver,
+                   "URDF joint of the right wheel; differs from left_wheel_joint"));
+  t.push_back(text("driver", "yamabico_leg/KinematicSimulator", StringRule::kClassName, kNode,
+                   "pluginlib class of the yamabico_leg::WheelDriver"));
+  t.push_back(number("path_rate", 2.0, "Hz", 0.01, 1000.0, kNode, "leg/path and leg/markers"));
+  t.push_back(integer("path_max_poses", 20000, "poses", 2, 10000000, kNode,
+                      "travelled poses kept in leg/path (oldest dropped); a path needs two"));
+  t.push_back(number("prediction_horizon", 60.0, "s", 0.0, 600.0, kNode,
+                     "how far ahead the predicted path of the queue goes; 0: no prediction"));
+  t.push_back(number("prediction_step", 0.05, "s", 0.001, 10.0, kNode,
+                     "time step of the predicted path (horizon / step poses at most 600000)"));
+  t.push_back(number("prediction_min_interval", 0.2, "s", 0.0, 3600.0, kNode,
+                     "at most one prediction per interval of robot time"));
+  t.push_back(boolean("drive_clock", false, kNode,
+                      "with /use_sim_time: the node publishes /clock itself"));
+  t.push_back(number("realtime_factor", 1.0, "", 0.001, 1e6, kNode,
+                     "simulated seconds per wall second when driving /clock; 1e6: as fast as "
+                     "the machine goes"));
+  t.push_back(number("request_timeout", 2.0, "s", 0.001, 3600.0, kNode,
+                     "how long a service waits for the control loop"));
+  t.push_back(covariance("pose_covariance_diagonal",
+                         "x y z roll pitch yaw variances of odom's pose (m^2, rad^2)"));
+  t.push_back(covariance("twist_covariance_diagonal",
+                         "x y z roll pitch yaw variances of odom's twist ((m/s)^2, (rad/s)^2)"));
+  // --- yamabico_leg/KinematicSimulator.
+  t.push_back(number("simulator/motor_time_constant", 0.0, "s", 0.0, 10.0, kSimulator,
+                     "first-order lag of each wheel's velocity; 0: none"));
+  t.push_back(integer("simulator/encoder_ticks_per_rev", 0, "ticks", 0, 1000000000, kSimulator,
+                      "encoder resolution; 0: exact angles"));
+  t.push_back(number("simulator/left_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
+                     "fraction: true radius = wheel_radius * (1 + error); |error| <= 0.5 keeps "
+                     "the quadrature's tolerance meaningful"));
+  t.push_back(number("simulator/right_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
+                     "fraction, the same for the right wheel"));
+  t.push_back(number("simulator/slip_noise", 0.0, "", 0.0, 0.5, kSimulator,
+                     "fraction: std. dev. of each wheel's slip per read; 0: none; above 0.5 "
+                     "a wheel would often run backwards"));
+  t.push_back(integer("simulator/seed", 1, "", 0, 2147483647, kSimulator,
+                      "seed of the slip noise (an XmlRpc int: 31 bits)"));
+  t.push_back(number("simulator/fault_after", -1.0, "s", -1.0, 1e9, kSimulator,
+                     "every encoder read after this many seconds fails (tests); -1: never"));
+  // --- yamabico_leg/JointTopicDriver.
+  t.push_back(text("joint_topic_driver/left_command_topic",
+                   "left_wheel_velocity_controller/command", StringRule::kRosName,
+                   kJointTopicDriver, "std_msgs/Float64 set-points of the left wheel in rad/s"));
+  t.push_back(text("joint_topic_driver/right_command_topic",
+                   "right_wheel_velocity_controller/command", StringRule::kRosName,
+                   kJointTopicDriver, "std_msgs/Float64 set-points of the right wheel in rad/s"));
+  t.push_back(text("joint_topic_driver/joint_states_topic", "joint_states", StringRule::kRosName,
+                   kJointTopicDriver, "sensor_msgs/JointState of the wheel joints"));
+  t.push_back(number("joint_topic_driver/joint_states_timeout", 0.25, "s", 0.001, 60.0,
+                     kJointTopicDriver, "older joint states fail the read (a driver fault)"));
+  return t;
+}
+
+std::string withUnit(const std::string& text, const std::string& unit) {
+  return unit.empty() ? text : text + " " + unit;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string formatDouble(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[400];
+  int precision = 1;
+  for (; precision < 17; ++precision) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+  // Plain digits for moderate magnitudes (100, not 1e2); exponents from 1e6 and below 1e-5.
+  const int exponent = value == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(value))));
+  if (std::strchr(buffer, 'e') != nullptr && exponent >= -5 && exponent < 6) {
+    std::snprintf(buffer, sizeof(buffer), "%.*f", std::max(0, precision - 1 - exponent), value);
+  }
+  // "1e+308" -> "1e308", "1e-05" -> "1e-5".
+  std::string text = buffer;
+  const std::size_t e = text.find('e');
+  if (e != std::string::npos) {
+    std::string mantissa = text.substr(0, e);
+    std::string exponent = text.substr(e + 1);
+    const bool negative = !exponent.empty() && exponent[0] == '-';
+    if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) exponent.erase(0, 1);
+    exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+    text = mantissa + "e" + (negative ? "-" : "") + exponent;
+  }
+  return text;
+}
+
+std::string formatParameterValue(const ParameterValue& value) {
+  struct Visitor {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(long long i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return formatDouble(d); }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(const std::vector<double>& list) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        out += (i ? ", " : "") + formatDouble(list[i]);
+      }
+      return out + "]";
+    }
+  };
+  return std::visit(Visitor{}, value);
+}
+
+std::string ParameterSpec::rangeText() const {
+  switch (type) {
+    case ParameterType::kNumber:
+    case ParameterType::kInteger:
+    case ParameterType::kNumberList:
+      return withUnit(std::string(min_open ? "(" : "[") + formatDouble(min) + ", " +
+                          formatDouble(max) + (max_open ? ")" : "]"),
+                      unit);
+    case ParameterType::kBoolean:
+      return "true or false";
+    case ParameterType::kChoice: {
+      std::string out;
+      for (std::size_t i = 0; i < choices.size(); ++i) {
+        out += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + ("'" + choices[i] + "'");
+      }
+      return out;
+    }
+    case ParameterType::kString:
+      switch (string_rule) {
+        case StringRule::kNonEmpty:
+          return "a non-empty string";
+        case StringRule::kFrameId:
+          return "a frame id (no spaces, no leading '/')";
+        case StringRule::kRosName:
+          return "a ROS name ([A-Za-z~/][A-Za-z0-9_/]*)";
+        case StringRule::kClassName:
+          return "a pluginlib class name (package/Class)";
+      }
+  }
+  return "";
+}
+
+std::string ParameterSpec::requirement() const {
+  switch (type) {
+    case ParameterType::kNumber:
+      return "a number in " + rangeText();
+    case ParameterType::kInteger:
+      return "an integer in " + rangeText();
+    case ParameterType::kNumberList:
+      return "a list of " + std::to_string(list_size) + " numbers in " + rangeText();
+    default:
+      return rangeText();
+  }
+}
+
+const std::vector<ParameterSpec>& parameterSchema() {
+  static const std::vector<ParameterSpec> schema = buildSchema();
+  return schema;
+}
+
+std::string canonicalParameterName(std::string name) {
+  std::replace(name.begin(), name.end(), '.', '/');
+  return name;
+}
+
+const ParameterSpec* findParameter(const std::string& name) {
+  const std::string canonical = canonicalParameterName(name);
+  for (const ParameterSpec& spec : parameterSchema()) {
+    if (spec.name == canonical) return &spec;
+  }
+  return nullptr;
+}
+
+const std::vector<std::string>& parameterNamespaces() {
+  static const std::vector<std::string> namespaces = [] {
+    std::vector<std::string> found;
+    for (const ParameterSpec& spec : parameterSchema()) {
+      const std::size_t slash = spec.name.find('/');
+      if (slash == std::string::npos) continue;
+      const std::string ns = spec.name.substr(0, slash);
+      if (std::find(found.begin(), found.end(), ns) == found.end()) found.push_back(ns);
+    }
+    return found;
+  }();
+  return namespaces;
+}
+
+std::string suggestParameter(const std::string& name) {
+  const std::string canonical = canonicalParameterName(name);
+  std::string best;
+  std::size_t best_distance = 4;
+  for (const ParameterSpec& spec : parameterSchema()) {
+    std::size_t distance = editDistance(canonical, spec.name);
+    const std::size_t slash = spec.name.rfind('/');
+    if (slash != std::string::npos) {  // a driver option given without its namespace
+      distance = std::min(distance, editDistance(canonical, spec.name.substr(slash + 1)));
+    }
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = spec.name;
+    }
+  }
+  return best;
+}
+
+}  // namespace params
+}  // namespace yamabico_leg
