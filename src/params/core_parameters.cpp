@@ -18,7 +18,8 @@ core::LegParameters toLegParameters(const ParameterValues& values) {
 core::SimulatorOptions toSimulatorOptions(const ParameterValues& values) {
   core::SimulatorOptions options;
   options.motor_time_constant = values.number("simulator/motor_time_constant");
-  options.encoder_ticks_per_rev = static_cast<int>(values.integer("simulator/encoder_ticks_per_rev"));
+  options.encoder_ticks_per_rev =
+      static_cast<int>(values.integer("simulator/encoder_ticks_per_rev"));
   options.left_radius_error = values.number("simulator/left_radius_error");
   options.right_radius_error = values.number("simulator/right_radius_error");
   options.slip_noise = values.number("simulator/slip_noise");

@@ -59,7 +59,7 @@ ParameterSpec text(std::string name, std::string default_value, StringRule rule,
 
 ParameterSpec covariance(std::string name, std::string doc) {
   ParameterSpec s = make(std::move(name), ParameterType::kNumberList,
-                  std::vector<double>{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-3}, "");
+                         std::vector<double>{1e-3, 1e-3, 1e6, 1e6, 1e6, 1e-3}, "");
   s.min = 0.0;
   s.max = 1e9;
   s.list_size = 6;
@@ -101,8 +101,8 @@ std::vector<ParameterSpec> buildSchema() {
                      "nav_msgs/Odometry on odom and tf (published on control ticks)"));
   t.push_back(number("status_rate", 20.0, "Hz", 0.1, 10000.0, kNode,
                      "yamabico_leg/LegStatus on leg/status (published on control ticks)"));
-  t.push_back(text("odom_frame", "odom", StringRule::kFrameId, kNode,
-                   "frame id of odometry (REP-105)"));
+  t.push_back(
+      text("odom_frame", "odom", StringRule::kFrameId, kNode, "frame id of odometry (REP-105)"));
   t.push_back(text("base_frame", "base_link", StringRule::kFrameId, kNode,
                    "child frame id of odometry (REP-105); differs from odom_frame"));
   t.push_back(boolean("publish_tf", true, kNode, "broadcast odom_frame -> base_frame"));
@@ -123,8 +123,8 @@ std::vector<ParameterSpec> buildSchema() {
                      "time step of the predicted path (horizon / step poses at most 600000)"));
   t.push_back(number("prediction_min_interval", 0.2, "s", 0.0, 3600.0, kNode,
                      "at most one prediction per interval of robot time"));
-  t.push_back(boolean("drive_clock", false, kNode,
-                      "with /use_sim_time: the node publishes /clock itself"));
+  t.push_back(
+      boolean("drive_clock", false, kNode, "with /use_sim_time: the node publishes /clock itself"));
   t.push_back(number("realtime_factor", 1.0, "", 0.001, 1e6, kNode,
                      "simulated seconds per wall second when driving /clock; 1e6: as fast as "
                      "the machine goes"));
@@ -197,7 +197,8 @@ std::string formatDouble(double value) {
   }
   std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
   // Plain digits for moderate magnitudes (100, not 1e2); exponents from 1e6 and below 1e-5.
-  const int exponent = value == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(value))));
+  const int exponent =
+      value == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(value))));
   if (std::strchr(buffer, 'e') != nullptr && exponent >= -5 && exponent < 6) {
     std::snprintf(buffer, sizeof(buffer), "%.*f", std::max(0, precision - 1 - exponent), value);
   }
@@ -234,8 +235,11 @@ std::string formatParameterValue(const ParameterValue& value) {
 
 std::string ParameterSpec::rangeText() const {
   switch (type) {
+    case ParameterType::kInteger:  // whole numbers in full: [1, 1000000]
+      return withUnit("[" + std::to_string(static_cast<long long>(min)) + ", " +
+                          std::to_string(static_cast<long long>(max)) + "]",
+                      unit);
     case ParameterType::kNumber:
-    case ParameterType::kInteger:
     case ParameterType::kNumberList:
       return withUnit(std::string(min_open ? "(" : "[") + formatDouble(min) + ", " +
                           formatDouble(max) + (max_open ? ")" : "]"),

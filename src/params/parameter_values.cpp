@@ -51,13 +51,15 @@ bool followsRule(StringRule rule, const std::string& text) {
     case StringRule::kFrameId:
       if (text[0] == '/') return false;
       for (char c : text) {
-        if (std::isspace(static_cast<unsigned char>(c)) || !std::isprint(static_cast<unsigned char>(c))) {
+        if (std::isspace(static_cast<unsigned char>(c)) ||
+            !std::isprint(static_cast<unsigned char>(c))) {
           return false;
         }
       }
       return true;
     case StringRule::kRosName:
-      if (!(std::isalpha(static_cast<unsigned char>(text[0])) || text[0] == '~' || text[0] == '/')) {
+      if (!(std::isalpha(static_cast<unsigned char>(text[0])) || text[0] == '~' ||
+            text[0] == '/')) {
         return false;
       }
       for (std::size_t i = 1; i < text.size(); ++i) {

@@ -81,9 +81,8 @@ std::vector<std::string> unknownRosParameters(const ros::NodeHandle& private_nh)
     const std::size_t slash = name.find('/');
     // Only the top level and the namespaces of the drivers shipped here: another plugin's own
     // namespace is its business.
-    if (slash != std::string::npos &&
-        std::find(namespaces.begin(), namespaces.end(), name.substr(0, slash)) ==
-            namespaces.end()) {
+    if (slash != std::string::npos && std::find(namespaces.begin(), namespaces.end(),
+                                                name.substr(0, slash)) == namespaces.end()) {
       continue;
     }
     if (params::findParameter(name) != nullptr) continue;

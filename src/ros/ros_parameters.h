@@ -43,8 +43,7 @@ class XmlRpcParameterSource : public params::ParameterSource {
 // the schema's defaults (ParameterValues::isSet tells which were given). Throws
 // params::ParameterError with the schema's message ("acceleration must be in [0.001, 100] m/s^2,
 // got 1000") for the first bad one.
-params::ParameterValues loadRosParameters(const ros::NodeHandle& private_nh,
-                                          params::Owners owners);
+params::ParameterValues loadRosParameters(const ros::NodeHandle& private_nh, params::Owners owners);
 
 // The node's private namespace, from a driver's parameter handle `driver_nh` (~ + `sub`).
 ros::NodeHandle privateNamespaceOf(const ros::NodeHandle& driver_nh, const std::string& sub);

@@ -54,8 +54,8 @@ RawValue yamlInteger(std::string text) {
   }
   unsigned long long magnitude = 0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), magnitude, base);
-  if (result.ec != std::errc() || magnitude > static_cast<unsigned long long>(
-                                                  std::numeric_limits<long long>::max())) {
+  if (result.ec != std::errc() ||
+      magnitude > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
     // Beyond 64 bits: still a number, only too large for any parameter.
     return RawValue::ofDouble((negative ? -1.0 : 1.0) * std::strtod(text.c_str(), nullptr));
   }
@@ -135,19 +135,17 @@ class YamlReader {
     for (const auto& entry : map) {
       const int line = entry.first.Mark().line + 1;
       if (!entry.first.IsScalar()) {
-        return fail(line, "expected NAME: VALUE, got " + params::describeRawValue(
-                                                             rawFromYaml(entry.first)) +
-                              " as a key");
+        return fail(line, "expected NAME: VALUE, got " +
+                              params::describeRawValue(rawFromYaml(entry.first)) + " as a key");
       }
-      const std::string name =
-          params::canonicalParameterName(prefix + entry.first.Scalar());
+      const std::string name = params::canonicalParameterName(prefix + entry.first.Scalar());
       const auto first = lines_.find(name);
       if (first != lines_.end()) {
         return fail(line, "duplicate key '" + name.substr(0, 64) + "' (first at line " +
                               std::to_string(first->second) + ")");
       }
       lines_[name] = line;
-      if (isNamespace(name)) {  // a driver plugin's namespace
+      if (isNamespace(name)) {                // a driver plugin's namespace
         if (entry.second.IsNull()) continue;  // an empty section
         if (!entry.second.IsMap()) {
           return fail(line, name + " must be a map of the driver's parameters, got " +
@@ -178,9 +176,9 @@ class YamlReader {
   std::map<std::string, int> lines_;  // full name -> line, for duplicates
 };
 
-// The 1-based line of the second document's start: its mark, else the last `---` line.
+// The 1-based line of the second document: its content's mark, else (empty) the last `---` line.
 int secondDocumentLine(const std::string& text, const YAML::Node& second) {
-  if (second.Mark().line >= 0) return second.Mark().line + 1;
+  if (!second.IsNull() && second.Mark().line >= 0) return second.Mark().line + 1;
   std::istringstream in(text);
   std::string line;
   int number = 0;
@@ -195,9 +193,7 @@ int secondDocumentLine(const std::string& text, const YAML::Node& second) {
 }  // namespace
 
 core::LegParameters LegConfig::leg() const { return params::toLegParameters(values); }
-core::SimulatorOptions LegConfig::simulator() const {
-  return params::toSimulatorOptions(values);
-}
+core::SimulatorOptions LegConfig::simulator() const { return params::toSimulatorOptions(values); }
 
 bool loadConfigText(const std::string& raw_text, const std::string& origin, LegConfig* config,
                     std::string* error) {
@@ -258,7 +254,8 @@ RawValue rawFromCommandLine(const std::string& text) {
   if (as_integer.ec == std::errc() && as_integer.ptr == end) return RawValue::ofInteger(integer);
   char* number_end = nullptr;
   const double number = std::strtod(text.c_str(), &number_end);
-  if (number_end == text.c_str() + text.size() && !std::isspace(static_cast<unsigned char>(text[0]))) {
+  if (number_end == text.c_str() + text.size() &&
+      !std::isspace(static_cast<unsigned char>(text[0]))) {
     return RawValue::ofDouble(number);
   }
   return RawValue::ofString(text);

@@ -216,8 +216,8 @@ class CsvWriter {
 
   void check() {
     if (!file_) {
-      throw Failure{kExitInternal, option_ + " " + path_ + ": write failed: " +
-                                       std::strerror(errno ? errno : EIO)};
+      throw Failure{kExitInternal, option_ + " " + path_ +
+                                       ": write failed: " + std::strerror(errno ? errno : EIO)};
     }
   }
 
@@ -234,8 +234,8 @@ class CsvWriter {
 // exit 0 must mean that every line arrived.
 void checkStdout() {
   if (!std::cout) {
-    throw Failure{kExitInternal,
-                  std::string("cannot write to standard output: ") + std::strerror(errno ? errno : EIO)};
+    throw Failure{kExitInternal, std::string("cannot write to standard output: ") +
+                                     std::strerror(errno ? errno : EIO)};
   }
 }
 
@@ -440,7 +440,8 @@ int main(int argc, char** argv) {
                                      "read the sequence from FILE (- for "
                                      "standard input)")
                           ->type_name("FILE");
-  CLI::Option* text = app.add_option("TEXT", options.text, "the command sequence (README \"The command language\")");
+  CLI::Option* text = app.add_option("TEXT", options.text,
+                                     "the command sequence (README \"The command language\")");
   file->excludes(text);
 
   try {

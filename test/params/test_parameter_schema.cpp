@@ -56,8 +56,8 @@ TEST(ParameterSchema, DefaultsAreTheCoresOwn) {
 // Every range the schema accepts is also accepted by the core's own checks (the schema is the
 // stricter gate, never a looser one).
 TEST(ParameterSchema, RangesLieInsideTheCoresChecks) {
-  for (const char* name : {"tread", "wheel_radius", "max_wheel_speed", "acceleration",
-                           "control_rate"}) {
+  for (const char* name :
+       {"tread", "wheel_radius", "max_wheel_speed", "acceleration", "control_rate"}) {
     const ParameterSpec& spec = *findParameter(name);
     for (double bound : {spec.min, spec.max}) {
       core::LegParameters leg;

@@ -98,8 +98,9 @@ TEST(ParameterValues, RulesBetweenParameters) {
             "odom_frame and base_frame must be two different frames, both are 'odom'");
   ParameterValues driver(kJointTopicDriver);
   driver.set("right_wheel_joint", std::string("left_wheel_joint"));
-  EXPECT_EQ(driver.checkTogether(), "left_wheel_joint and right_wheel_joint must be two different "
-                                    "joints, both are 'left_wheel_joint'");
+  EXPECT_EQ(driver.checkTogether(),
+            "left_wheel_joint and right_wheel_joint must be two different "
+            "joints, both are 'left_wheel_joint'");
 }
 
 class MapSource : public ParameterSource {

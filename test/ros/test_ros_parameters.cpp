@@ -95,8 +95,8 @@ TEST(RosParameters, SameValuesSameMessagesAsTheYamlLoader) {
       {"base_frame: odom", "base_frame", std::string("odom"),
        "odom_frame and base_frame must be two different frames, both are 'odom'"},
       // Accepted by both.
-      {"joint_topic_driver:\n  left_command_topic: base/left", "joint_topic_driver/left_command_topic",
-       std::string("base/left"), ""},
+      {"joint_topic_driver:\n  left_command_topic: base/left",
+       "joint_topic_driver/left_command_topic", std::string("base/left"), ""},
       {"acceleration: 1.0e-3", "acceleration", 1e-3, ""},
       {"publish_tf: yes", "publish_tf", true, ""},
       {"tread: 1", "tread", 1, ""},
@@ -114,7 +114,8 @@ TEST(RosParameters, SameValuesSameMessagesAsTheYamlLoader) {
         yaml_message = error.substr(prefix.size());
       }
     } else {
-      yaml_message = c.message.find("two different") != std::string::npos ? "" : yamlMessage(c.yaml);
+      yaml_message =
+          c.message.find("two different") != std::string::npos ? "" : yamlMessage(c.yaml);
     }
     if (c.message.find("two different") != std::string::npos) {
       // A rule between parameters: leg_plan reports it after loading (validateConfig).

@@ -119,7 +119,8 @@ TEST(LegConfig, RosOnlyKeysAreKnownAndChecked) {
   EXPECT_EQ(load("twist_covariance_diagonal: 3\n", &config),
             "config/x.yaml:1: twist_covariance_diagonal must be a list of 6 numbers in [0, 1e9], "
             "got 3");
-  EXPECT_EQ(load("publish_tf: 3\n", &config), "config/x.yaml:1: publish_tf must be true or false, got 3");
+  EXPECT_EQ(load("publish_tf: 3\n", &config),
+            "config/x.yaml:1: publish_tf must be true or false, got 3");
   EXPECT_EQ(load("odom_rate: often\n", &config),
             "config/x.yaml:1: odom_rate must be a number in [0.1, 10000] Hz, got the string "
             "'often'");
@@ -151,7 +152,8 @@ TEST(LegConfig, BadValueNamesTheKeyAndTheValue) {
             "config/x.yaml:1: tread must be a number in [0.01, 10] m, got nothing");
   EXPECT_EQ(load("tread: [1, 2]\n", &config),
             "config/x.yaml:1: tread must be a number in [0.01, 10] m, got [1, 2]");
-  EXPECT_EQ(load("tread: .inf\n", &config), "config/x.yaml:1: tread must be in [0.01, 10] m, got inf");
+  EXPECT_EQ(load("tread: .inf\n", &config),
+            "config/x.yaml:1: tread must be in [0.01, 10] m, got inf");
   EXPECT_EQ(load("simulator:\n  motor_time_constant: -0.1\n", &config),
             "config/x.yaml:2: simulator/motor_time_constant must be in [0, 10] s, got -0.1");
   EXPECT_EQ(load("simulator:\n  seed: -1\n", &config),
@@ -173,11 +175,12 @@ TEST(LegConfig, YamlIsTypedAsRosparamTypesIt) {
   EXPECT_EQ(load("publish_tf: yes\nfifo_capacity: 0x10\n", &config), "");
   EXPECT_EQ(config.values.boolean("publish_tf"), true);
   EXPECT_EQ(config.leg().fifo_capacity, 16u);
-  EXPECT_EQ(load("acceleration: 1e-3\n", &config).rfind(
-                "config/x.yaml:1: acceleration must be a number in [0.001, 100] m/s^2, got the "
-                "string '1e-3'",
-                0),
-            0u);
+  EXPECT_EQ(
+      load("acceleration: 1e-3\n", &config)
+          .rfind("config/x.yaml:1: acceleration must be a number in [0.001, 100] m/s^2, got the "
+                 "string '1e-3'",
+                 0),
+      0u);
 }
 
 TEST(LegConfig, DuplicateKeysSecondDocumentsAndTagsAreErrors) {
@@ -248,7 +251,7 @@ TEST(LegConfig, Overrides) {
   EXPECT_EQ(config.simulator().seed, 9u);
   EXPECT_EQ(override("simulator/slip_noise=0.25", &config), "");  // the ROS parameter path
   EXPECT_EQ(config.simulator().slip_noise, 0.25);
-  EXPECT_EQ(override("odom_frame=map", &config), "");  // node-only: checked, ignored
+  EXPECT_EQ(override("odom_frame=map", &config), "");     // node-only: checked, ignored
   EXPECT_EQ(override("acceleration=1e-2", &config), "");  // a command line, not YAML
   EXPECT_EQ(config.leg().acceleration, 0.01);
 
@@ -261,7 +264,8 @@ TEST(LegConfig, Overrides) {
   EXPECT_EQ(override("acceleration=1e308", &config),
             "--set: acceleration must be in [0.001, 100] m/s^2, got 1e308");
   EXPECT_EQ(override("tread=1e-320", &config), "--set: tread must be in [0.01, 10] m, got 1e-320");
-  EXPECT_EQ(override("odom_rate=-5", &config), "--set: odom_rate must be in [0.1, 10000] Hz, got -5");
+  EXPECT_EQ(override("odom_rate=-5", &config),
+            "--set: odom_rate must be in [0.1, 10000] Hz, got -5");
   EXPECT_EQ(override("acceleratio=1", &config),
             "--set: unknown parameter 'acceleratio'; did you mean 'acceleration'?");
   EXPECT_EQ(override("acceleration", &config), "--set acceleration: expected NAME=VALUE");

@@ -2,8 +2,11 @@
 // messages, --set / --rate / --duration, the CSV and the figures. Expected values are worked out
 // by hand from the paper's kinematics (uniform wheel acceleration a, centre speed v):
 // a transient from rest to v lasts v / a and covers v^2 / (2 a).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +20,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+extern char** environ;
 
 namespace {
 
@@ -269,12 +274,14 @@ TEST(LegPlan, BadOptionsExit2WithAMessage) {
   const PlanRun value = legPlan({"--set", "acceleration=fast", kMovingStraight});
   EXPECT_EQ(value.status, 2);
   EXPECT_EQ(value.out, "");
-  EXPECT_NE(value.err.find("acceleration: expected a number, got 'fast'"), std::string::npos)
+  EXPECT_NE(
+      value.err.find("acceleration must be a number in [0.001, 100] m/s^2, got the string 'fast'"),
+      std::string::npos)
       << value.err;
 
   const PlanRun key = legPlan({"--set", "acceleraton=1", kMovingStraight});
   EXPECT_EQ(key.status, 2);
-  EXPECT_NE(key.err.find("unknown key 'acceleraton'"), std::string::npos) << key.err;
+  EXPECT_NE(key.err.find("unknown parameter 'acceleraton'"), std::string::npos) << key.err;
 
   const PlanRun config = legPlan({"--config", "/nonexistent/x.yaml", kMovingStraight});
   EXPECT_EQ(config.status, 2);
@@ -372,6 +379,168 @@ TEST(LegPlan, PlotWritesTwoPngs) {
   EXPECT_TRUE(isPng(prefix + "_speeds.png"));
   // Without --csv the temporary CSV is removed: only the two figures are left.
   EXPECT_EQ(std::system(("test $(ls " + quote(dir.path()) + " | wc -l) -eq 2").c_str()), 0);
+}
+
+// --- Robustness of the command line (README "leg_plan": exit status; nothing on stdout on 2).
+
+TEST(LegPlan, DirectoriesAreErrorsNamingThePath) {
+  TempDir dir;
+  const PlanRun file = legPlan({"--file", dir.path()});
+  EXPECT_EQ(file.status, 2);
+  EXPECT_EQ(file.out, "");
+  EXPECT_NE(file.err.find("--file " + dir.path() + ": cannot read: Is a directory"),
+            std::string::npos)
+      << file.err;
+  const PlanRun config = legPlan({"--config", dir.path(), "get (SS)"});
+  EXPECT_EQ(config.status, 2);
+  EXPECT_EQ(config.out, "");
+  EXPECT_NE(config.err.find("--config " + dir.path() + ": cannot read: Is a directory"),
+            std::string::npos)
+      << config.err;
+}
+
+TEST(LegPlan, OptionsAreCheckedBeforeAnythingIsPrinted) {
+  const PlanRun run = legPlan({"--duration", "1e11", "gostraight in 0.2"});
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_NE(run.err.find("too many control ticks"), std::string::npos) << run.err;
+  const PlanRun rate = legPlan({"--rate", "1e-320", "gostraight in 0.2"});
+  EXPECT_EQ(rate.status, 2);
+  EXPECT_EQ(rate.out, "");
+  EXPECT_NE(rate.err.find("--rate: control_rate must be in [1, 10000] Hz, got 1e-320"),
+            std::string::npos)
+      << rate.err;
+}
+
+// Values that once gave null in the JSON or hung: rejected, with the schema's message.
+TEST(LegPlan, ParametersOutOfRangeAreRejected) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"acceleration=1e308", "acceleration must be in [0.001, 100] m/s^2, got 1e308"},
+      {"tread=1e-320", "tread must be in [0.01, 10] m, got 1e-320"},
+      {"simulator.left_radius_error=1e4",
+       "simulator/left_radius_error must be in [-0.5, 0.5], "
+       "got 10000"},
+      {"simulator.slip_noise=1e4", "simulator/slip_noise must be in [0, 0.5], got 10000"},
+      {"odom_rate=-5", "odom_rate must be in [0.1, 10000] Hz, got -5"},
+  };
+  for (const auto& [assignment, message] : cases) {
+    const PlanRun run = legPlan({"--set", assignment, kMovingStraight});
+    EXPECT_EQ(run.status, 2) << assignment;
+    EXPECT_EQ(run.out, "") << assignment;
+    EXPECT_NE(run.err.find("--set: " + message), std::string::npos) << run.err;
+  }
+}
+
+// The corners of the accepted ranges give a finite plan in bounded time (no null in the JSON).
+TEST(LegPlan, CornersOfTheRangesStayFinite) {
+  const std::vector<std::vector<std::string>> corners = {
+      {"--set", "tread=0.01", "--set", "wheel_radius=0.001", "--set", "acceleration=100", "--set",
+       "max_wheel_speed=100", "--rate", "10000"},
+      {"--set", "tread=10", "--set", "wheel_radius=2", "--set", "acceleration=0.001", "--set",
+       "max_wheel_speed=0.001", "--rate", "1", "--duration", "100"},
+      {"--set", "simulator.slip_noise=0.5", "--set", "simulator.left_radius_error=0.5", "--set",
+       "simulator.right_radius_error=-0.5", "--set", "simulator.motor_time_constant=10", "--set",
+       "simulator.encoder_ticks_per_rev=1000000000", "--duration", "60"},
+  };
+  for (std::vector<std::string> args : corners) {
+    args.push_back(
+        "gostraight in 0.3 until SSO = 0.5; turn with 0.2 in 0.3 until DDO = 1; "
+        "spin in 0.2 until DDO = -1; gostraight in 0 until speed = 0");
+    const PlanRun run = legPlan(args);
+    EXPECT_EQ(run.status, 0) << args[1] << ": " << run.err;
+    ASSERT_TRUE(run.json_ok) << run.json_error;
+    EXPECT_EQ(run.out.find("null"), std::string::npos) << args[1];
+    ASSERT_FALSE(run.lines.empty());
+    for (const char* key : {"xx", "yy", "dd", "vr", "vl"}) {
+      ASSERT_TRUE(run.end()["status"][key].is_number()) << key << " " << run.end().dump();
+      EXPECT_TRUE(std::isfinite(run.end()["status"][key].get<double>())) << key;
+    }
+  }
+}
+
+TEST(LegPlan, AByteOrderMarkIsAccepted) {
+  TempDir dir;
+  const std::string path = dir.path() + "/bom.leg";
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBFget (SS)\n";
+  const PlanRun run = legPlan({"--file", path});
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.of("VALUE").size(), 1u) << run.out;
+  const std::string yaml = dir.path() + "/bom.yaml";
+  std::ofstream(yaml, std::ios::binary) << "\xEF\xBB\xBF"
+                                           "acceleration: 1\n";
+  const PlanRun config = legPlan({"--config", yaml, kMovingStraight});
+  EXPECT_EQ(config.status, 0) << config.err;
+}
+
+TEST(LegPlan, YamlDuplicatesDocumentsAndTagsAreErrorsWithFileAndLine) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"tread: 0.3\ntread: 0.4\n", ":2: duplicate key 'tread' (first at line 1)"},
+      {"tread: 0.3\n---\ntread: 0.4\n", ":3: a second YAML document"},
+      {"# x\nacceleration: !!str 1\n", ":2: acceleration must be a number"},
+  };
+  int i = 0;
+  for (const auto& [yaml, message] : cases) {
+    const std::string path = dir.path() + "/c" + std::to_string(i++) + ".yaml";
+    std::ofstream(path) << yaml;
+    const PlanRun run = legPlan({"--config", path, "get (SS)"});
+    EXPECT_EQ(run.status, 2) << yaml;
+    EXPECT_EQ(run.out, "");
+    EXPECT_NE(run.err.find(path + message), std::string::npos) << run.err;
+  }
+}
+
+// Exit status of `command` run by the shell, and its stderr.
+int shell(const std::string& command, std::string* err) {
+  TempDir dir;
+  const std::string err_path = dir.path() + "/stderr";
+  const int status = std::system((command + " 2>" + quote(err_path)).c_str());
+  *err = readFile(err_path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(LegPlan, AFullDiskIsAnError) {
+  std::string err;
+  EXPECT_EQ(shell(quote(LEG_PLAN_EXECUTABLE) + " " + quote(kMovingStraight) + " >/dev/full", &err),
+            1);
+  EXPECT_NE(err.find("cannot write to standard output: No space left on device"), std::string::npos)
+      << err;
+  EXPECT_EQ(shell(quote(LEG_PLAN_EXECUTABLE) + " --csv /dev/full " + quote(kMovingStraight) +
+                      " >/dev/null",
+                  &err),
+            1);
+  EXPECT_NE(err.find("--csv /dev/full: write failed"), std::string::npos) << err;
+}
+
+// Runs leg_plan with stdout and stderr to /dev/null; its exit status and peak resident memory.
+std::pair<int, long> runForMemory(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {LEG_PLAN_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return {-1, 0};
+  int status = 0;
+  struct rusage usage {};
+  if (::wait4(pid, &status, 0, &usage) != pid) return {-1, 0};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss};  // KiB
+}
+
+// 600,000 ticks with --csv: a row per tick kept in memory would be over 30 MB (56-byte rows); the
+// streamed CSV keeps only a tick's rows.
+TEST(LegPlan, CsvIsStreamedInBoundedMemory) {
+  const auto [status, max_rss_kib] = runForMemory(
+      {"--rate", "10000", "--duration", "60", "--csv", "/dev/null", "gostraight in 0.2"});
+  EXPECT_EQ(status, 0);
+  EXPECT_GT(max_rss_kib, 0);
+  EXPECT_LT(max_rss_kib, 20 * 1024) << "peak RSS " << max_rss_kib << " KiB";
 }
 
 }  // namespace

@@ -53,8 +53,8 @@ std::string unitCell(const ParameterSpec& spec) { return spec.unit.empty() ? "â€
 std::string generatedTable() {
   std::string table = "| key | default | unit | meaning |\n|---|---|---|---|\n";
   for (const ParameterSpec& spec : params::parameterSchema()) {
-    table += "| `" + spec.name + "` | " + params::formatParameterValue(spec.default_value) +
-             " | " + unitCell(spec) + " | " + spec.doc + "; " + spec.requirement() + " |\n";
+    table += "| `" + spec.name + "` | " + params::formatParameterValue(spec.default_value) + " | " +
+             unitCell(spec) + " | " + spec.doc + "; " + spec.requirement() + " |\n";
   }
   return table;
 }

@@ -18,12 +18,12 @@ std::optional<TransientMode> transientModeFromName(const std::string& name);
 const char* transientModeName(TransientMode mode);
 
 struct LegParameters {
-  double tread = 0.36;            // m, distance between the wheel contact points (paper: 2 dt)
-  double wheel_radius = 0.05;     // m
-  double max_wheel_speed = 1.0;   // m/s, wheel surface speed limit
-  double acceleration = 0.5;      // m/s^2, wheel surface acceleration in transients
+  double tread = 0.36;           // m, distance between the wheel contact points (paper: 2 dt)
+  double wheel_radius = 0.05;    // m
+  double max_wheel_speed = 1.0;  // m/s, wheel surface speed limit
+  double acceleration = 0.5;     // m/s^2, wheel surface acceleration in transients
   TransientMode transient = TransientMode::kSynchronized;
-  double control_rate = 100.0;    // Hz
+  double control_rate = 100.0;       // Hz
   std::size_t fifo_capacity = 1024;  // motion commands: the executing one and those waiting
 
   double halfTread() const { return 0.5 * tread; }  // the paper's dt
