@@ -2,6 +2,7 @@
 // parameters, a whole load from a source.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <string>
 
