@@ -196,10 +196,10 @@ std::string formatDouble(double value) {
     if (std::strtod(buffer, nullptr) == value) break;
   }
   std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-  // Plain digits for moderate magnitudes (100, not 1e2); exponents from 1e6 and below 1e-5.
+  // Plain digits for moderate magnitudes (100, not 1e2); exponents from 1e6 and below 1e-4.
   const int exponent =
       value == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(std::fabs(value))));
-  if (std::strchr(buffer, 'e') != nullptr && exponent >= -5 && exponent < 6) {
+  if (std::strchr(buffer, 'e') != nullptr && exponent >= -4 && exponent < 6) {
     std::snprintf(buffer, sizeof(buffer), "%.*f", std::max(0, precision - 1 - exponent), value);
   }
   // "1e+308" -> "1e308", "1e-05" -> "1e-5".
