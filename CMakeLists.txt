@@ -52,12 +52,16 @@ add_library(yamabico_leg_core
   src/core/engine/period_planner.cpp
   src/core/engine/reply_log.cpp
   src/core/leg_engine.cpp
+  # The one parameter schema (ROS-free), shared by leg_plan and leg_node.
+  src/params/parameter_schema.cpp
+  src/params/parameter_values.cpp
+  src/params/core_parameters.cpp
 )
 target_include_directories(yamabico_leg_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 
 # ---------------------------------------------------------------------------------------------
 # Tools without ROS.
-add_library(yamabico_leg_config src/tools/leg_config.cpp)
+add_library(yamabico_leg_config src/tools/leg_config.cpp src/tools/text_file.cpp)
 target_include_directories(yamabico_leg_config PUBLIC include)
 target_link_libraries(yamabico_leg_config yamabico_leg_core yaml-cpp)
 
@@ -87,6 +91,7 @@ add_library(yamabico_leg_ros
   src/ros/path_visualizer.cpp
   src/ros/leg_publishers.cpp
   src/ros/leg_node.cpp
+  src/ros/ros_parameters.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
@@ -100,7 +105,7 @@ add_library(yamabico_leg_drivers
   src/ros/drivers/joint_topic_driver.cpp
 )
 target_include_directories(yamabico_leg_drivers PUBLIC ${YAMABICO_ROS_INCLUDES})
-target_link_libraries(yamabico_leg_drivers yamabico_leg_core ${catkin_LIBRARIES})
+target_link_libraries(yamabico_leg_drivers yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
 
 add_executable(leg_cmd src/tools/leg_cmd.cpp)
 target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
@@ -187,6 +192,21 @@ if(CATKIN_ENABLE_TESTING)
          "${catkin_INCLUDE_DIRS};${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
   catkin_run_tests_target(build core_ros_free core_ros_free.xml
     COMMAND "bash ${CMAKE_CURRENT_SOURCE_DIR}/test/build/check_core_ros_free.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/core_ros_free.xml ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} '$<JOIN:$<TARGET_PROPERTY:yamabico_leg_core,INCLUDE_DIRECTORIES>,:>' '${YAMABICO_ROS_PACKAGE_LIST}' '${YAMABICO_ROS_INCLUDE_LIST}'")
+  # The parameter schema's own tests (test/params/).
+  yamabico_require_test_files(test/params/test_parameter_schema.cpp
+                              test/params/test_parameter_values.cpp)
+  foreach(name test_parameter_schema test_parameter_values)
+    catkin_add_gtest(${name} test/params/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
+  endforeach()
+  # config/default.yaml and the README's "Parameters" table against the schema; the text file
+  # reader of leg_plan.
+  yamabico_require_test_files(test/tools/test_parameter_files.cpp test/tools/test_text_file.cpp)
+  foreach(name test_parameter_files test_text_file)
+    catkin_add_gtest(${name} test/tools/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_config yamabico_leg_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 # ROS tests: a plain gtest of the URDF geometry and the conversions, and rostests that start
@@ -195,6 +215,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(test_ros_units test/ros/test_ros_units.cpp)
   target_link_libraries(test_ros_units yamabico_leg_ros)
+  # The rosparam loader against leg_plan's YAML loader: same values, same messages (no master).
+  catkin_add_gtest(test_ros_parameters test/ros/test_ros_parameters.cpp)
+  target_include_directories(test_ros_parameters PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(test_ros_parameters yamabico_leg_ros yamabico_leg_config GTest::gtest_main)
   target_compile_definitions(test_ros_units PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
