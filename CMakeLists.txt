@@ -164,6 +164,24 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---------------------------------------------------------------------------------------------
+# libFuzzer targets (fuzz/fuzz_*.cpp), clang only and built only on request (EXCLUDE_FROM_ALL):
+# scripts/sanitize builds them in its own clang + ASan + UBSan build, where the core is compiled
+# with -fsanitize=fuzzer-no-link (coverage), and fuzz/run runs them.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  file(GLOB YAMABICO_FUZZERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+       ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(file ${YAMABICO_FUZZERS})
+    get_filename_component(name ${file} NAME_WE)
+    add_executable(${name} EXCLUDE_FROM_ALL fuzz/${file})
+    target_link_libraries(${name} yamabico_leg_core)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # Benchmarks (bench/README.md): plain programs on the core, built only on request
 # (EXCLUDE_FROM_ALL, so a normal build does not pay for them) and run by bench/run, which writes
 # bench/results.md. Google Benchmark (libbenchmark-dev) is optional: without it only
