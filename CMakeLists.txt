@@ -62,6 +62,10 @@ target_compile_definitions(leg_plan PRIVATE
 install(TARGETS leg_plan RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/plot_leg_plan.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# leg_teleop's keys, speed steps and hold detection (ROS-free; static: nothing to install).
+add_library(yamabico_leg_teleop STATIC src/tools/teleop_keymap.cpp)
+target_include_directories(yamabico_leg_teleop PUBLIC src/tools)
+
 # ---------------------------------------------------------------------------------------------
 # ROS: leg_node, the wheel driver plugins, leg_cmd (include paths per target, never global, so
 # that the core stays ROS-free).
@@ -92,7 +96,11 @@ target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(leg_cmd ${catkin_LIBRARIES})
 add_dependencies(leg_cmd ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS leg_node leg_cmd yamabico_leg_ros yamabico_leg_drivers
+add_executable(leg_teleop src/tools/leg_teleop.cpp)
+target_include_directories(leg_teleop PRIVATE ${YAMABICO_ROS_INCLUDES})
+target_link_libraries(leg_teleop yamabico_leg_teleop ${catkin_LIBRARIES})
+
+install(TARGETS leg_node leg_cmd leg_teleop yamabico_leg_ros yamabico_leg_drivers
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -130,6 +138,10 @@ if(CATKIN_ENABLE_TESTING)
       PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(test_leg_plan leg_plan)
     target_link_libraries(test_leg_plan nlohmann_json::nlohmann_json)
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_teleop_keymap.cpp)
+    catkin_add_gtest(test_teleop_keymap test/tools/test_teleop_keymap.cpp)
+    target_link_libraries(test_teleop_keymap yamabico_leg_teleop GTest::gtest_main)
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_leg_config.cpp)
     catkin_add_gtest(test_leg_config test/tools/test_leg_config.cpp)
