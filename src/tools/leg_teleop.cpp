@@ -12,9 +12,9 @@
 //   ~max_speed    m/s    bound of the linear step, q/w never go above it (default 1.0)
 //   ~max_turn     rad/s  bound of the turn-rate step, q/e never go above it (default 2.0)
 //   ~key_timeout  s      a key counts as held while its auto-repeats arrive within this time; it
-//                        must exceed the terminal's initial auto-repeat delay (typically 500 ms,
-//                        X11/GNOME default 500-660 ms: raise it if the robot stutters when a key is
-//                        first pressed) (default 0.6)
+//                        must exceed the terminal's initial auto-repeat delay (GNOME 500 ms, the
+//                        Linux console 250 ms; KDE 600 ms and a bare Xorg 660 ms, see `xset q`,
+//                        need more, e.g. 0.75), otherwise the first press stutters (default 0.6)
 //   ~rate         Hz     publishing rate while a key is held (default 10)
 //
 // Needs a terminal on stdin (raw mode, restored on exit, Ctrl-C, SIGINT, SIGTERM and SIGHUP). In a

@@ -3,7 +3,7 @@
 // (src/tools/leg_teleop.cpp) only reads the terminal and publishes what this unit decides.
 //
 // "While a key is held": a terminal does not report key releases, it repeats a held key
-// (auto-repeat, typically after a 250-600 ms initial delay, then every 30-50 ms). So a motion key
+// (auto-repeat, typically after a 250-660 ms initial delay, then every 30-50 ms). So a motion key
 // counts as held until no repeat of it has arrived for key_timeout seconds; then the release is
 // one zero velocity. The first timeout must cover the initial auto-repeat delay, otherwise the
 // robot would stop-and-go once at the start of every press.
