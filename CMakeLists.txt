@@ -73,6 +73,10 @@ target_compile_definitions(leg_plan PRIVATE
   YAMABICO_LEG_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 install(PROGRAMS scripts/plot_leg_plan.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# leg_teleop's keys, speed steps and hold detection (ROS-free; static: nothing to install).
+add_library(yamabico_leg_teleop STATIC src/tools/teleop_keymap.cpp)
+target_include_directories(yamabico_leg_teleop PUBLIC src/tools)
+
 # ---------------------------------------------------------------------------------------------
 # ROS: leg_node, the wheel driver plugins, leg_cmd (include paths per target, never global, so
 # that the core stays ROS-free).
@@ -112,10 +116,14 @@ target_include_directories(leg_cmd PRIVATE ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(leg_cmd yamabico_leg_ros ${catkin_LIBRARIES})
 add_dependencies(leg_cmd ${PROJECT_NAME}_generate_messages_cpp)
 
+add_executable(leg_teleop src/tools/leg_teleop.cpp)
+target_include_directories(leg_teleop PRIVATE ${YAMABICO_ROS_INCLUDES})
+target_link_libraries(leg_teleop yamabico_leg_teleop ${catkin_LIBRARIES})
+
 # Every library (the core and yamabico_leg_config too: leg_node and leg_plan load them) and every
 # executable. test/install/test_install_space.sh checks that the install space runs on its own.
 install(TARGETS yamabico_leg_core yamabico_leg_config yamabico_leg_ros yamabico_leg_drivers
-                leg_node leg_cmd leg_plan
+                leg_node leg_cmd leg_plan leg_teleop
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -207,6 +215,9 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} yamabico_leg_config yamabico_leg_core GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
+  yamabico_require_test_files(test/tools/test_teleop_keymap.cpp)
+  catkin_add_gtest(test_teleop_keymap test/tools/test_teleop_keymap.cpp)
+  target_link_libraries(test_teleop_keymap yamabico_leg_teleop GTest::gtest_main)
 endif()
 
 # ROS tests: a plain gtest of the URDF geometry and the conversions, and rostests that start
@@ -235,6 +246,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   yamabico_require_test_files(test/ros/rviz_screenshot.test test/ros/rviz_screenshot.py)
   add_rostest(test/ros/rviz_screenshot.test DEPENDENCIES leg_node yamabico_leg_drivers)
+  yamabico_require_test_files(test/tools/leg_teleop.test)
+  add_rostest(test/tools/leg_teleop.test DEPENDENCIES leg_teleop)
 
   # The install space runs on its own: installs the build into a temporary prefix and, with only
   # its setup.bash sourced and the source and build trees hidden, runs leg_plan, leg_node with each
