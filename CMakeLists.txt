@@ -48,6 +48,16 @@ add_library(yamabico_leg_core
 target_include_directories(yamabico_leg_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 
 # ---------------------------------------------------------------------------------------------
+# The goal planner (ROS-free): goal pose -> command sequence, solved on the core.
+add_library(yamabico_leg_planner
+  src/planner/csc_path.cpp
+  src/planner/plan_model.cpp
+  src/planner/goal_planner.cpp
+)
+target_include_directories(yamabico_leg_planner PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(yamabico_leg_planner yamabico_leg_core)
+
+# ---------------------------------------------------------------------------------------------
 # Tools without ROS.
 add_library(yamabico_leg_config src/tools/leg_config.cpp)
 target_include_directories(yamabico_leg_config PUBLIC include)
@@ -122,6 +132,12 @@ if(CATKIN_ENABLE_TESTING)
       target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
     endif()
   endforeach()
+  foreach(name test_csc_path test_goal_planner)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/planner/${name}.cpp)
+      catkin_add_gtest(${name} test/planner/${name}.cpp)
+      target_link_libraries(${name} yamabico_leg_planner yamabico_leg_core GTest::gtest_main)
+    endif()
+  endforeach()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/tools/test_leg_plan.cpp)
     catkin_add_gtest(test_leg_plan test/tools/test_leg_plan.cpp)
     target_link_libraries(test_leg_plan yamabico_leg_config yamabico_leg_core)
@@ -183,6 +199,10 @@ endforeach()
 if(benchmark_FOUND)
   target_link_libraries(bench_core_benchmark benchmark::benchmark)
 endif()
+add_executable(bench_planner_accuracy EXCLUDE_FROM_ALL bench/planner_accuracy.cpp)
+target_link_libraries(bench_planner_accuracy yamabico_leg_planner yamabico_leg_core)
+set_target_properties(bench_planner_accuracy PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 # The brain of the leg_node benchmarks (bench/node_bench.py): a roscpp program, no core.
 add_executable(bench_node_probe EXCLUDE_FROM_ALL bench/node_probe.cpp)
 target_include_directories(bench_node_probe PRIVATE ${YAMABICO_ROS_INCLUDES})

@@ -1,0 +1,62 @@
+#include "yamabico_leg/planner/plan_model.h"
+
+#include <cmath>
+#include <exception>
+
+#include "yamabico_leg/core/kinematic_simulator.h"
+#include "yamabico_leg/core/leg_engine.h"
+#include "yamabico_leg/core/reply.h"
+
+namespace yamabico_leg {
+namespace planner {
+
+ModelRun runPlanModel(const std::string& text, const core::LegParameters& leg, double period,
+                      double time_limit) {
+  ModelRun run;
+  core::LegParameters parameters = leg;
+  parameters.control_rate = 1.0 / period;
+  try {
+    core::KinematicSimulator simulator(parameters.tread, parameters.wheel_radius);
+    core::LegEngine engine(parameters, &simulator);
+    engine.tick(0.0);
+    const core::ExecuteResult accepted = engine.execute(text);
+    if (!accepted.success) {
+      run.error = "the leg rejected the plan: " + accepted.message;
+      return run;
+    }
+    bool idle = false;
+    for (long k = 1; static_cast<double>(k - 1) * period <= time_limit; ++k) {
+      engine.tick(static_cast<double>(k) * period);
+      if (!engine.busy() && engine.atRest()) {
+        idle = true;
+        break;
+      }
+    }
+    for (const core::Reply& reply : engine.takeReplies()) {
+      if (reply.kind == core::Reply::Kind::kTerminated) {
+        run.ends.push_back(reply.status);
+        run.duration = reply.time;
+      } else if (reply.kind == core::Reply::Kind::kCancelled ||
+                 reply.kind == core::Reply::Kind::kAborted ||
+                 reply.kind == core::Reply::Kind::kError) {
+        run.error = std::string("the model run ended with ") + core::replyKindName(reply.kind) +
+                    ": " + reply.detail;
+        return run;
+      }
+    }
+    if (!idle) {
+      run.error =
+          "the model run did not come to rest within " + core::formatNumber(time_limit) + " s";
+      return run;
+    }
+    const core::LegVariables& status = engine.status();
+    run.rest = Pose2{status.xx, status.yy, status.dd};
+    run.ok = true;
+  } catch (const std::exception& e) {
+    run.error = std::string("the model could not run: ") + e.what();
+  }
+  return run;
+}
+
+}  // namespace planner
+}  // namespace yamabico_leg
