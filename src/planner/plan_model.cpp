@@ -18,16 +18,16 @@ ModelRun runPlanModel(const std::string& text, const core::LegParameters& leg, d
   try {
     core::KinematicSimulator simulator(parameters.tread, parameters.wheel_radius);
     core::LegEngine engine(parameters, &simulator);
-    engine.tick(0.0);
+    // Queued before the first tick, the first command starts at time 0.
     const core::ExecuteResult accepted = engine.execute(text);
     if (!accepted.success) {
       run.error = "the leg rejected the plan: " + accepted.message;
       return run;
     }
     bool idle = false;
-    for (long k = 1; static_cast<double>(k - 1) * period <= time_limit; ++k) {
+    for (long k = 0; static_cast<double>(k - 1) * period <= time_limit; ++k) {
       engine.tick(static_cast<double>(k) * period);
-      if (!engine.busy() && engine.atRest()) {
+      if (k > 0 && !engine.busy() && engine.atRest()) {
         idle = true;
         break;
       }
