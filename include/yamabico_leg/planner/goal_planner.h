@@ -11,10 +11,17 @@
 //   turn radius min_turn_radius. The transients move the path away from the ideal arcs and line,
 //   so the commands' terminating values (DDO, SSO, DDO) are solved numerically on the core itself:
 //   the final rest pose is a function of the three values, computed by running the text through a
-//   LegEngine on an ideal base; Levenberg-Marquardt with a forward-difference Jacobian, from the
-//   ideal Dubins turn-straight-turn geometry, drives it to the goal. Several words (left/right
-//   turns, forward/backward, stop on the last turn or on a final straight) are tried in the order
-//   of their ideal length; the first that arrives within the tolerances is the plan.
+//   LegEngine on the ideal KinematicSimulator (plan_model.h); Levenberg-Marquardt with a
+//   forward-difference Jacobian, from the ideal Dubins turn-straight-turn geometry, drives it to
+//   the goal. Several words (left/right turns, forward/backward, stop on the last turn or on a
+//   final straight) are tried in the order of their ideal length; the first that arrives within the
+//   tolerances is the plan. A smooth plan never reverses in the middle (no cusp), so a goal closer
+//   than the turning circles allow (1 cm to the side, say) costs a loop of about one turning
+//   circle; stop_and_turn is the style for those. A goal straight ahead (or behind) with the
+//   start's heading is one gostraight.
+//
+// The goal heading is met modulo 2 pi (the leg's DD is continuous; the plan may leave it a turn
+// further).
 //
 // The planner plans from rest: the robot is at rest at `start` when the text begins. (A goal that
 // preempts a moving robot is planned from where it comes to rest after a stop; the ROS node does
