@@ -60,6 +60,16 @@ add_library(yamabico_leg_core
 target_include_directories(yamabico_leg_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 
 # ---------------------------------------------------------------------------------------------
+# The goal planner (ROS-free): goal pose -> command sequence, solved on the core.
+add_library(yamabico_leg_planner
+  src/planner/csc_path.cpp
+  src/planner/plan_model.cpp
+  src/planner/goal_planner.cpp
+)
+target_include_directories(yamabico_leg_planner PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(yamabico_leg_planner yamabico_leg_core)
+
+# ---------------------------------------------------------------------------------------------
 # Tools without ROS.
 add_library(yamabico_leg_config src/tools/leg_config.cpp src/tools/text_file.cpp)
 target_include_directories(yamabico_leg_config PUBLIC include)
@@ -218,6 +228,12 @@ if(CATKIN_ENABLE_TESTING)
   yamabico_require_test_files(test/tools/test_teleop_keymap.cpp)
   catkin_add_gtest(test_teleop_keymap test/tools/test_teleop_keymap.cpp)
   target_link_libraries(test_teleop_keymap yamabico_leg_teleop GTest::gtest_main)
+  # The goal planner's units (test/planner/).
+  foreach(name test_pose2 test_csc_path test_plan_model test_goal_planner)
+    yamabico_require_test_files(test/planner/${name}.cpp)
+    catkin_add_gtest(${name} test/planner/${name}.cpp)
+    target_link_libraries(${name} yamabico_leg_planner yamabico_leg_core GTest::gtest_main)
+  endforeach()
 endif()
 
 # ROS tests: a plain gtest of the URDF geometry and the conversions, and rostests that start
@@ -298,6 +314,10 @@ endforeach()
 if(benchmark_FOUND)
   target_link_libraries(bench_core_benchmark benchmark::benchmark)
 endif()
+add_executable(bench_planner_accuracy EXCLUDE_FROM_ALL bench/planner_accuracy.cpp)
+target_link_libraries(bench_planner_accuracy yamabico_leg_planner yamabico_leg_core)
+set_target_properties(bench_planner_accuracy PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
 # The brain of the leg_node benchmarks (bench/node_bench.py): a roscpp program, no core.
 add_executable(bench_node_probe EXCLUDE_FROM_ALL bench/node_probe.cpp)
 target_include_directories(bench_node_probe PRIVATE ${YAMABICO_ROS_INCLUDES})
