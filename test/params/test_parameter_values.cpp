@@ -59,7 +59,8 @@ TEST(ParameterValues, OneMessageFormatNamingParameterValueAndRange) {
   EXPECT_EQ(convert("simulator/seed", RawValue::ofMap()),
             "simulator/seed must be an integer in [0, 2147483647], got a map");
   // A hostile long value is cut in the message.
-  const std::string message = convert("odom_frame", RawValue::ofString("/" + std::string(100000, 'a')));
+  const std::string message =
+      convert("odom_frame", RawValue::ofString("/" + std::string(100000, 'a')));
   EXPECT_LT(message.size(), 200u) << message;
 }
 
