@@ -140,7 +140,7 @@ std::vector<ParameterSpec> buildSchema() {
   t.push_back(integer("simulator/encoder_ticks_per_rev", 0, "ticks", 0, 1000000000, kSimulator,
                       "encoder resolution; 0: exact angles"));
   t.push_back(number("simulator/left_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
-                     "fraction: true radius = wheel_radius * (1 + error); |error| <= 0.5 keeps "
+                     "fraction: true radius = wheel_radius * (1 + error); an error of at most 0.5 either way keeps "
                      "the quadrature's tolerance meaningful"));
   t.push_back(number("simulator/right_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
                      "fraction, the same for the right wheel"));
