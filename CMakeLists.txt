@@ -155,8 +155,11 @@ if(CATKIN_ENABLE_TESTING)
   string(REPLACE ";" ":" YAMABICO_ROS_PACKAGE_LIST
          "${YAMABICO_ROS_COMPONENTS};${catkin_ALL_FOUND_COMPONENTS};message_generation;catkin")
   # The devel space's include directory holds the generated messages, which are ROS too.
-  string(REPLACE ";" ":" YAMABICO_ROS_INCLUDE_LIST
-         "${catkin_INCLUDE_DIRS};${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}")
+  # catkin_INCLUDE_DIRS carries Eigen's directory too (tf2's exports): not ROS, taken out.
+  set(YAMABICO_ROS_INCLUDE_DIRS ${catkin_INCLUDE_DIRS}
+      ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  list(REMOVE_ITEM YAMABICO_ROS_INCLUDE_DIRS ${EIGEN3_INCLUDE_DIR} ${EIGEN3_INCLUDE_DIRS})
+  string(REPLACE ";" ":" YAMABICO_ROS_INCLUDE_LIST "${YAMABICO_ROS_INCLUDE_DIRS}")
   catkin_run_tests_target(build core_ros_free core_ros_free.xml
     COMMAND "bash ${CMAKE_CURRENT_SOURCE_DIR}/test/build/check_core_ros_free.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/core_ros_free.xml ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} '$<JOIN:$<TARGET_PROPERTY:yamabico_leg_core,INCLUDE_DIRECTORIES>,:>' '${YAMABICO_ROS_PACKAGE_LIST}' '${YAMABICO_ROS_INCLUDE_LIST}'")
 endif()
