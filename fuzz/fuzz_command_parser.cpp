@@ -1,4 +1,5 @@
-// libFuzzer target: the command parser (SPEC 3, 3.1) on arbitrary bytes. Build and run: fuzz/run.
+// libFuzzer target: the command parser (doc/contract.md 3, 3.1) on arbitrary bytes. Build and run:
+// fuzz/run.
 //
 // Besides "never crashes, never hangs, no sanitizer report", on every input:
 // - parsing is deterministic;
@@ -149,7 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     require(message.size() < 4096, "error message of " + std::to_string(message.size()) + " bytes",
             text);
   }
-  // Longer than 64 KiB: rejected whatever it says (SPEC 3.1).
+  // Longer than 64 KiB: rejected whatever it says (doc/contract.md 3.1).
   if (size > 0 && size < 256 && data[0] % 16 == 0) {
     std::string big;
     while (big.size() <= kMaxCommandTextBytes) {

@@ -1,4 +1,4 @@
-# The leg status of the paper's Table 1 (SPEC 2), in SI units and REP-103 axes, in the odom frame.
+# The leg status of the paper's Table 1 (doc/contract.md 2), SI units, REP-103 axes, odom frame.
 Header header
 float64 xx    # m, position of the robot's centre
 float64 yy    # m

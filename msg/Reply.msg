@@ -1,4 +1,4 @@
-# A reply of the leg to the brain (SPEC 4.9): one per event, in order, never dropped.
+# A reply of the leg to the brain (doc/contract.md 4.9): one per event, in order, never dropped.
 uint8 ACCEPTED=0    # a motion command was queued (command_id is its id)
 uint8 STARTED=1     # it began to execute (detail: a speed limit that scaled it, if any)
 uint8 TERMINATED=2  # it ended (detail: the condition satisfied, or "terminate")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The demo brain: drives leg_node through its public interface (SPEC 5) only.
+"""The demo brain: drives leg_node through its public interface (doc/contract.md 5) only.
 
 Sends the paper's section 2.3 command sequences (config/sequences/NAME.leg) one after another
 through the leg/execute service, prints every reply from leg/reply, waits for the final reply of

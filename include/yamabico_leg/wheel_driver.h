@@ -1,6 +1,6 @@
-// The pluginlib base class of the leg's wheel drivers (SPEC 5, "Hardware"): the core's ROS-free
-// read / write interface plus a ROS initialisation. leg_node loads the class named by ~driver,
-// calls init() once, then read() and write() from its control thread only.
+// The pluginlib base class of the leg's wheel drivers (doc/contract.md 5, "Hardware"): the core's
+// ROS-free read / write interface plus a ROS initialisation. leg_node loads the class named by
+// ~driver, calls init() once, then read() and write() from its control thread only.
 //
 // Times handed to read() are "engine seconds": seconds after timeOrigin(), the ROS time at which
 // the node's control loop started (wall time, or simulated time with use_sim_time).

@@ -1,5 +1,5 @@
-// The command language of SPEC section 3 (the paper's BNF, section 2.1, made concrete): a
-// hand-written lexer and recursive-descent parser.
+// The command language of doc/contract.md section 3 (the paper's BNF, section 2.1, made concrete):
+// a hand-written lexer and recursive-descent parser.
 //
 // Values and units. A value is an arithmetic expression of numbers, `pi`, + - * /, unary signs and
 // parentheses. A unit may follow a number or `pi` (with or without a space: `90deg`, `90 deg`,

@@ -22,7 +22,7 @@ void TransientProfiler::setTargets(double right, double left, double acceleratio
   const double dr = right - right_.speed;
   const double dl = left - left_.speed;
   if (mode_ == TransientMode::kSynchronized) {
-    // Both wheels arrive together (SPEC 4.3): the larger change sets the duration.
+    // Both wheels arrive together (doc/contract.md 4.3): the larger change sets the duration.
     const double duration = std::max(std::abs(dr), std::abs(dl)) / a;
     for (Wheel* wheel : {&right_, &left_}) {
       const double change = wheel->target - wheel->speed;

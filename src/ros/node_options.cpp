@@ -8,6 +8,8 @@
 #include <ros/console.h>
 
 #include "robot_geometry.h"
+#include "ros_parameters.h"
+#include "yamabico_leg/params/core_parameters.h"
 
 namespace yamabico_leg {
 namespace {
@@ -47,73 +49,44 @@ bool loadGeometryFromUrdf(const ros::NodeHandle& nh, bool has_tread, bool has_ra
 
 bool loadNodeOptions(const ros::NodeHandle& nh, const ros::NodeHandle& p, NodeOptions* options,
                      std::string* error) {
+  // Every value through the one schema (yamabico_leg/params/parameter_schema.h): the same ranges
+  // and messages as leg_plan's YAML loader.
+  params::ParameterValues values;
+  try {
+    values = loadRosParameters(p, params::kCore | params::kNode);
+  } catch (const params::ParameterError& e) {
+    *error = std::string("~") + e.what();
+    return false;
+  }
+  for (const std::string& unknown : unknownRosParameters(p)) {
+    ROS_WARN("unknown parameter %s (not read)", unknown.c_str());
+  }
   NodeOptions o;
-  const bool has_tread = p.hasParam("tread");
-  const bool has_radius = p.hasParam("wheel_radius");
-  p.param("tread", o.leg.tread, o.leg.tread);
-  p.param("wheel_radius", o.leg.wheel_radius, o.leg.wheel_radius);
-  p.param("left_wheel_joint", o.left_wheel_joint, o.left_wheel_joint);
-  p.param("right_wheel_joint", o.right_wheel_joint, o.right_wheel_joint);
-  p.param("max_wheel_speed", o.leg.max_wheel_speed, o.leg.max_wheel_speed);
-  p.param("acceleration", o.leg.acceleration, o.leg.acceleration);
-  std::string transient = core::transientModeName(o.leg.transient);
-  p.param("transient", transient, transient);
-  const auto mode = core::transientModeFromName(transient);
-  if (!mode) {
-    *error = "~transient must be 'synchronized' or 'independent', got '" + transient + "'";
-    return false;
-  }
-  o.leg.transient = *mode;
-  p.param("control_rate", o.leg.control_rate, o.leg.control_rate);
-  int fifo_capacity = static_cast<int>(o.leg.fifo_capacity);
-  p.param("fifo_capacity", fifo_capacity, fifo_capacity);
-  if (fifo_capacity < 1) {
-    *error = "~fifo_capacity must be >= 1, got " + std::to_string(fifo_capacity);
-    return false;
-  }
-  o.leg.fifo_capacity = static_cast<std::size_t>(fifo_capacity);
-  p.param("odom_rate", o.odom_rate, o.odom_rate);
-  p.param("status_rate", o.status_rate, o.status_rate);
-  p.param("odom_frame", o.odom_frame, o.odom_frame);
-  p.param("base_frame", o.base_frame, o.base_frame);
-  p.param("publish_tf", o.publish_tf, o.publish_tf);
-  p.param("driver", o.driver, o.driver);
-  p.param("path_rate", o.path_rate, o.path_rate);
-  p.param("path_max_poses", o.path_max_poses, o.path_max_poses);
-  p.param("prediction_horizon", o.prediction_horizon, o.prediction_horizon);
-  p.param("prediction_step", o.prediction_step, o.prediction_step);
-  p.param("prediction_min_interval", o.prediction_min_interval, o.prediction_min_interval);
-  p.param("drive_clock", o.drive_clock, o.drive_clock);
-  p.param("realtime_factor", o.realtime_factor, o.realtime_factor);
-  p.param("request_timeout", o.request_timeout, o.request_timeout);
+  o.leg = params::toLegParameters(values);
+  o.left_wheel_joint = values.text("left_wheel_joint");
+  o.right_wheel_joint = values.text("right_wheel_joint");
+  o.odom_rate = values.number("odom_rate");
+  o.status_rate = values.number("status_rate");
+  o.odom_frame = values.text("odom_frame");
+  o.base_frame = values.text("base_frame");
+  o.publish_tf = values.boolean("publish_tf");
+  o.driver = values.text("driver");
+  o.path_rate = values.number("path_rate");
+  o.path_max_poses = static_cast<int>(values.integer("path_max_poses"));
+  o.prediction_horizon = values.number("prediction_horizon");
+  o.prediction_step = values.number("prediction_step");
+  o.prediction_min_interval = values.number("prediction_min_interval");
+  o.drive_clock = values.boolean("drive_clock");
+  o.realtime_factor = values.number("realtime_factor");
+  o.request_timeout = values.number("request_timeout");
   for (auto [name, diagonal] : {std::make_pair("pose_covariance_diagonal", &o.pose_covariance),
                                 std::make_pair("twist_covariance_diagonal", &o.twist_covariance)}) {
-    std::vector<double> values;
-    if (!p.getParam(name, values)) continue;
-    if (values.size() != 6) {
-      *error = std::string("~") + name + " must have 6 values (x y z roll pitch yaw), got " +
-               std::to_string(values.size());
-      return false;
-    }
-    std::copy(values.begin(), values.end(), diagonal->begin());
+    const std::vector<double>& v = values.numbers(name);
+    std::copy(v.begin(), v.end(), diagonal->begin());  // the schema checks there are 6
   }
 
-  for (auto [name, value] :
-       {std::make_pair("odom_rate", o.odom_rate), std::make_pair("status_rate", o.status_rate),
-        std::make_pair("path_rate", o.path_rate),
-        std::make_pair("realtime_factor", o.realtime_factor),
-        std::make_pair("request_timeout", o.request_timeout),
-        std::make_pair("prediction_step", o.prediction_step)}) {
-    if (!(value > 0.0) || !std::isfinite(value)) {
-      *error = std::string("~") + name + " must be > 0, got " + std::to_string(value);
-      return false;
-    }
-  }
-  if (o.odom_frame.empty() || o.base_frame.empty() || o.odom_frame == o.base_frame) {
-    *error = "~odom_frame and ~base_frame must be two different non-empty frame names";
-    return false;
-  }
-
+  const bool has_tread = values.isSet("tread");
+  const bool has_radius = values.isSet("wheel_radius");
   if ((!has_tread || !has_radius) && !loadGeometryFromUrdf(nh, has_tread, has_radius, &o, error)) {
     return false;
   }

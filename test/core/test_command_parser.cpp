@@ -1,5 +1,5 @@
-// The command language (SPEC 3, paper 2.1 / 2.3): parsing, units, errors; and the checks and text
-// forms of motion_command.h. Expected values are written by hand.
+// The command language (doc/contract.md 3, paper 2.1 / 2.3): parsing, units, errors; and the checks
+// and text forms of motion_command.h. Expected values are written by hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -414,7 +414,8 @@ TEST_F(CommandParserTest, RejectsAndWithoutStop) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Errors (SPEC 3.1): line:column of the offending token, the offending text, what was expected.
+// Errors (doc/contract.md 3.1): line:column of the offending token, the offending text, what was
+// expected.
 
 TEST_F(CommandParserTest, FormatsErrorMessagesExactly) {
   EXPECT_EQ(errorOf("spin in 1 until DDO = 5 cm").message(),

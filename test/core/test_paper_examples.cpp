@@ -254,7 +254,7 @@ TEST_P(PaperExamplesTest, ChangingLaneEndsParallelToTheStart) {
 }
 
 // Paper Fig. 5: gostraight; turn with r1 in v0; turn with -r2 in v1 (the second turn's transient
-// still raises DD for a while: the side-of-start rule keeps it running, SPEC 4.4).
+// still raises DD for a while: the side-of-start rule keeps it running, doc/contract.md 4.4).
 TEST_P(PaperExamplesTest, FigureFiveSequence) {
   auto t =
       run("gostraight in 0.3 until SSO = 0.5; turn with 0.6 in 0.3 until DDO = 60deg;"

@@ -75,7 +75,8 @@ TEST_F(PathIntegrationTest, ConstantEqualSpeedsGiveStraightLine) {
 }
 
 TEST_F(PathIntegrationTest, BackwardStraightDecreasesS) {
-  // v = -0.2 m/s for 3 s heading pi/2: y -= 0.6 and the signed arc length s -= 0.6 (SPEC 1).
+  // v = -0.2 m/s for 3 s heading pi/2: y -= 0.6 and the signed arc length s -= 0.6 (doc/contract.md
+  // 1).
   const double half_pi = 1.5707963267948966;
   const PathState end = advancePath(at(0.0, 0.0, half_pi, 1.0), constant(-0.2, -0.2), kTread, 3.0);
   expectState(end, at(0.0, -0.6, half_pi, 0.4), kTight);

@@ -1,7 +1,7 @@
-// Unit tests of the transient profiler (paper 2.2.1 (4), SPEC 4.3): durations, accelerations in
-// both modes, breakpoints, and snapping to the targets. Expected values by hand: a wheel changing
-// by dV at acceleration a takes |dV| / a; synchronized, the larger change sets the duration T and
-// each wheel accelerates at dV / T.
+// Unit tests of the transient profiler (paper 2.2.1 (4), doc/contract.md 4.3): durations,
+// accelerations in both modes, breakpoints, and snapping to the targets. Expected values by hand: a
+// wheel changing by dV at acceleration a takes |dV| / a; synchronized, the larger change sets the
+// duration T and each wheel accelerates at dV / T.
 #include "yamabico_leg/core/transient_profiler.h"
 
 #include <gtest/gtest.h>

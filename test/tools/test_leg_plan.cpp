@@ -27,7 +27,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-constexpr double kExact = 1e-9;  // terminating values and instants (SPEC 4.4)
+constexpr double kExact = 1e-9;  // terminating values and instants (doc/contract.md 4.4)
 
 std::string quote(const std::string& arg) {
   std::string out = "'";
@@ -156,7 +156,7 @@ TEST(LegPlan, PaperMovingStraight) {
   EXPECT_NEAR(done1[0]["status"]["vr"].get<double>(), 0.3, kExact);
   EXPECT_NEAR(done1[0]["status"]["vl"].get<double>(), 0.3, kExact);
 
-  // The second command starts at the very instant the first ends (SPEC 4.4).
+  // The second command starts at the very instant the first ends (doc/contract.md 4.4).
   const auto start2 = run.of("STARTED", 2);
   ASSERT_EQ(start2.size(), 1u);
   EXPECT_NEAR(start2[0]["t"].get<double>(), t1, kExact);

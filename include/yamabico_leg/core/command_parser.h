@@ -1,4 +1,4 @@
-// The command language of SPEC section 3: the paper's BNF (section 2.1) made concrete.
+// The command language of doc/contract.md section 3: the paper's BNF (section 2.1) made concrete.
 #pragma once
 
 #include <cstddef>
@@ -12,7 +12,7 @@
 namespace yamabico_leg {
 namespace core {
 
-// Longest accepted text (SPEC 3.1).
+// Longest accepted text (doc/contract.md 3.1).
 constexpr std::size_t kMaxCommandTextBytes = 64 * 1024;
 // Deepest nesting of parentheses and unary signs in one value; deeper is an error (not a crash).
 constexpr int kMaxExpressionDepth = 64;

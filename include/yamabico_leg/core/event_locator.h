@@ -1,5 +1,5 @@
-// Locating events inside a control period (DESIGN "The hard part"): the first instant in a piece
-// at which a quantity reaches its target from the armed side.
+// Locating events inside a control period (doc/architecture.md "Events inside a control period"):
+// the first instant in a piece at which a quantity reaches its target from the armed side.
 #pragma once
 
 #include <functional>

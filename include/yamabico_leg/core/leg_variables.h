@@ -1,4 +1,5 @@
-// The leg status of the paper's Table 1 (section 1), with the conventions of SPEC section 2.
+// The leg status of the paper's Table 1 (section 1), with the conventions of doc/contract.md
+// section 2.
 #pragma once
 
 #include <cstdint>
@@ -37,7 +38,7 @@ Quantity quantityOf(Interval interval);
 // `value`: "0.3", "1.5707963267948966", "-2", "1e-05"; "nan", "inf", "-inf" when not finite.
 std::string formatNumber(double value);
 
-// |VR - VL| at or below this is "moving straight" (SPEC 2).
+// |VR - VL| at or below this is "moving straight" (doc/contract.md 2).
 constexpr double kStraightTolerance = 1e-9;
 
 struct LegVariables {

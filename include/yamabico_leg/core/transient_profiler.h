@@ -1,5 +1,5 @@
-// The transient speed profiler (paper 2.2.1 (4), SPEC 4.3): when a command starts, each wheel
-// moves from its present speed to its new target speed with uniform acceleration.
+// The transient speed profiler (paper 2.2.1 (4), doc/contract.md 4.3): when a command starts, each
+// wheel moves from its present speed to its new target speed with uniform acceleration.
 #pragma once
 
 #include "yamabico_leg/core/leg_parameters.h"

@@ -1,5 +1,5 @@
 // The hardware boundary of the core (ros_control style read / write), ROS-free. The ROS side's
-// pluginlib base class yamabico_leg::WheelInterface derives from this.
+// pluginlib base class yamabico_leg::WheelDriver derives from this.
 #pragma once
 
 #include <string>
