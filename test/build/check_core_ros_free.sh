@@ -22,8 +22,9 @@ IFS=':' read -r -a ros_include_dirs <<<"$6"
 xml_escape() { sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/>/\&gt;/g' -e 's/"/\&quot;/g'; }
 
 cd "$source_dir" || exit 1
-mapfile -t files < <(find include/yamabico_leg/core include/yamabico_leg/params src/core \
-  src/params -type f \( -name '*.cpp' -o -name '*.h' \) 2>/dev/null | sort)
+mapfile -t files < <(find include/yamabico_leg/core include/yamabico_leg/params src/core src/planner \
+  src/params include/yamabico_leg/planner src/tools/teleop_keymap.h src/tools/teleop_keymap.cpp \
+  -type f \( -name '*.cpp' -o -name '*.h' \) 2>/dev/null | sort)
 
 # Headers of the Debian packages that ship a ROS package manifest.
 declare -A ros_header=()
@@ -37,6 +38,16 @@ if command -v dpkg-query >/dev/null; then
 fi
 name_pattern="/include/(ros$(printf '|%s' "${ros_packages[@]}"))/"
 system_dirs_pattern='^/usr(/local)?/include/?$'
+
+# The ROS include directories resolved once (a realpath per header and directory would fork
+# tens of thousands of times); the system directories themselves are not ROS.
+ros_dirs_resolved=()
+for d in "${ros_include_dirs[@]}"; do
+  [ -z "$d" ] && continue
+  resolved=$(realpath -m "$d")
+  [[ "$resolved" =~ $system_dirs_pattern ]] && continue
+  ros_dirs_resolved+=("$resolved")
+done
 
 flags=(-std=c++17 -M)
 for d in "${include_dirs[@]}"; do [ -n "$d" ] && flags+=("-I$d"); done
@@ -64,10 +75,8 @@ for file in "${files[@]}"; do
     elif [[ "$dep" =~ $name_pattern ]]; then
       reason="in the include directory of the ROS package ${BASH_REMATCH[1]}"
     else
-      for d in "${ros_include_dirs[@]}"; do
-        [ -z "$d" ] && continue
-        [[ "$d" =~ $system_dirs_pattern ]] && continue
-        case "$dep" in "$(realpath -m "$d")"/*) reason="under the ROS include directory $d" ;; esac
+      for d in "${ros_dirs_resolved[@]}"; do
+        case "$dep" in "$d"/*) reason="under the ROS include directory $d" ;; esac
       done
     fi
     [ -n "$reason" ] && problems+="$file includes $dep ($reason)"$'\n'
