@@ -77,6 +77,30 @@ class RvizScreenshot(unittest.TestCase):
                         if m.ns == "travelled_transient")
         return steady, transient
 
+    @staticmethod
+    def shoot(display, output):
+        """A screenshot of `display` into `output` (PNG): (width, height, colours, blue, orange)."""
+        xwd = output + ".xwd"
+        with open(xwd, "wb") as f:
+            subprocess.check_call(["xwd", "-root", "-silent", "-display", display], stdout=f)
+        os.makedirs(os.path.dirname(os.path.abspath(output)), exist_ok=True)
+        subprocess.check_call([CONVERT, xwd, output])
+        ppm = output + ".ppm"
+        subprocess.check_call([CONVERT, xwd, ppm])
+        os.remove(xwd)
+        width, height, pixels = read_ppm(ppm)
+        os.remove(ppm)
+        colours = set()
+        blue = orange = 0
+        for i in range(0, len(pixels), 3):
+            r, g, b = pixels[i], pixels[i + 1], pixels[i + 2]
+            colours.add((r >> 3, g >> 3, b >> 3))
+            if r < 80 and 80 < g < 150 and b > 200:
+                blue += 1
+            if r > 200 and 70 < g < 160 and b < 60:
+                orange += 1
+        return width, height, colours, blue, orange
+
     def test_rviz_renders_the_demo(self):
         output = rospy.get_param("~output", "/tmp/yamabico_leg_rviz.png")
         config = rospy.get_param("~rviz_config")
@@ -98,29 +122,18 @@ class RvizScreenshot(unittest.TestCase):
             self.assertIsNone(rviz.poll(), "rviz exited (code %s)" % rviz.poll())
             steady, transient = self.travelled_points()
             self.assertGreater(steady, 40, "the demo did not drive (leg/markers)")
-            time.sleep(4.0)  # rviz draws the latest markers
-            xwd = output + ".xwd"
-            with open(xwd, "wb") as f:
-                subprocess.check_call(["xwd", "-root", "-silent", "-display", display], stdout=f)
-            os.makedirs(os.path.dirname(os.path.abspath(output)), exist_ok=True)
-            subprocess.check_call([CONVERT, xwd, output])
-            ppm = output + ".ppm"
-            subprocess.check_call([CONVERT, xwd, ppm])
-            os.remove(xwd)
-            width, height, pixels = read_ppm(ppm)
-            os.remove(ppm)
-            colours = set()
-            blue = orange = 0
-            for i in range(0, len(pixels), 3):
-                r, g, b = pixels[i], pixels[i + 1], pixels[i + 2]
-                colours.add((r >> 3, g >> 3, b >> 3))
-                if r < 80 and 80 < g < 150 and b > 200:
-                    blue += 1
-                if r > 200 and 70 < g < 160 and b < 60:
-                    orange += 1
-            print("screenshot %s: %dx%d, %d colours, %d steady-path (blue) and %d "
-                  "transient-path (orange) pixels" % (output, width, height, len(colours), blue,
-                                                       orange))
+            # rviz (software GL) may still be starting on a loaded machine: shoot until the
+            # picture shows the paths, for at most 60 s, then judge the last one.
+            render_deadline = time.time() + 60.0
+            while True:
+                time.sleep(2.0)  # rviz draws the latest markers
+                width, height, colours, blue, orange = self.shoot(display, output)
+                print("screenshot %s: %dx%d, %d colours, %d steady-path (blue) and %d "
+                      "transient-path (orange) pixels" % (output, width, height, len(colours),
+                                                           blue, orange))
+                if (len(colours) > 20 and blue > 30 and orange > 5) or \
+                        time.time() > render_deadline or rviz.poll() is not None:
+                    break
             self.assertGreater(len(colours), 20, "the screenshot is blank")
             self.assertGreater(blue, 30, "no steady path drawn")
             self.assertGreater(orange, 5, "no transient path drawn")
