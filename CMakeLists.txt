@@ -164,6 +164,7 @@ if(CATKIN_ENABLE_TESTING)
     test_leg_engine
     test_paper_examples
     test_leg_engine_properties
+    test_hostile_inputs
   )
   # The engine's units (test/core/engine/), one test each.
   set(YAMABICO_ENGINE_TESTS

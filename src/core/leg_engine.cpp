@@ -72,10 +72,22 @@ ExecuteResult LegEngine::execute(std::string_view text) {
     return result;
   };
   if (!parsed.ok()) return reject(parsed.error->message());
-  // FIFO room (README, the FIFO): a sequence that would overflow is rejected whole.
+  // FIFO room (README, the FIFO): a sequence that would overflow is rejected whole, and so is
+  // one with an interval too small for the control rate (doc/semantics.md, interval signals).
   std::size_t room = u.fifo.room(u.motion.executing());
   for (const ParsedCommand& pc : parsed.commands) {
-    if (!std::holds_alternative<MotionCommand>(pc.command)) continue;
+    if (const auto* control = std::get_if<ControlCommand>(&pc.command)) {
+      const auto problem =
+          control->kind == ControlCommand::Kind::kSet
+              ? engine::checkSignalInterval(control->interval, control->value, u.parameters)
+              : std::nullopt;
+      if (problem) {
+        char where[96];
+        std::snprintf(where, sizeof(where), "%d:%d: ", pc.location.line, pc.location.column);
+        return reject(std::string(where) + *problem);
+      }
+      continue;
+    }
     if (room == 0) {
       char where[96];
       std::snprintf(where, sizeof(where), "%d:%d: ", pc.location.line, pc.location.column);
@@ -118,10 +130,18 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
   return result;
 }
 
+std::optional<std::string> LegEngine::checkControl(const ControlCommand& command) const {
+  if (auto problem = validateControlCommand(command)) return problem;
+  if (command.kind == ControlCommand::Kind::kSet) {
+    return engine::checkSignalInterval(command.interval, command.value, units_->parameters);
+  }
+  return std::nullopt;
+}
+
 ExecuteResult LegEngine::execute(const ControlCommand& command) {
   EngineUnits& u = *units_;
   ExecuteResult result;
-  if (const auto problem = validateControlCommand(command)) {
+  if (const auto problem = checkControl(command)) {
     result.message = *problem;
     u.log.post(makeReply(Reply::Kind::kError, u.measured.time, u.status, 0, {}, *problem));
     return result;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -90,6 +91,8 @@ class LegEngine {
   std::vector<PathSample> predictPath(double horizon, double step) const;
 
  private:
+  // validateControlCommand, and for `set` an interval the control rate can signal.
+  std::optional<std::string> checkControl(const ControlCommand& command) const;
   // The units (include/yamabico_leg/core/engine/): copied whole by predictPath.
   std::unique_ptr<engine::EngineUnits> units_;
   WheelInterface* driver_;

@@ -8,6 +8,29 @@ double signalledValue(Interval interval, const PathState& pose) {
   return interval == Interval::kSSI ? pose.s : pose.theta;
 }
 
+double minimumSignalInterval(Interval interval, const LegParameters& parameters) {
+  const double fastest = interval == Interval::kSSI
+                             ? parameters.max_wheel_speed
+                             : 2.0 * parameters.max_wheel_speed / parameters.tread;
+  return fastest * parameters.controlPeriod() / kMaxSignalsPerPeriod;
+}
+
+std::optional<std::string> checkSignalInterval(Interval interval, double every,
+                                               const LegParameters& parameters) {
+  const double minimum = minimumSignalInterval(interval, parameters);
+  if (every >= minimum) return std::nullopt;
+  const bool ss = interval == Interval::kSSI;
+  const char* unit = ss ? " m" : " rad";
+  return std::string("set (") + intervalName(interval) + ", " + formatNumber(every) +
+         "): the interval " + formatNumber(every) + unit +
+         " is too small for the control rate: it must be at least " + formatNumber(minimum) + unit +
+         " (at most " + formatNumber(kMaxSignalsPerPeriod) +
+         " signals a control period at the fastest " + (ss ? "straight motion" : "spin") +
+         ": max_wheel_speed " + formatNumber(parameters.max_wheel_speed) + " m/s" +
+         (ss ? "" : ", tread " + formatNumber(parameters.tread) + " m") + ", period " +
+         formatNumber(parameters.controlPeriod()) + " s)";
+}
+
 void IntervalSignals::set(Interval interval, double every, const PathState& pose) {
   IntervalSignal& signal = now_[index(interval)];
   signal.active = true;

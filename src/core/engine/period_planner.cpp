@@ -6,8 +6,11 @@
 namespace yamabico_leg {
 namespace core {
 namespace engine {
-PeriodPlanner::PeriodPlanner(EngineUnits& units)
-    : units_(units), time_(units.measured.time), pose_(units.measured.pose) {}
+PeriodPlanner::PeriodPlanner(EngineUnits& units, int signal_budget)
+    : units_(units),
+      signal_budget_(signal_budget),
+      time_(units.measured.time),
+      pose_(units.measured.pose) {}
 
 ConditionModel PeriodPlanner::model() const {
   return ConditionModel(units_.profiler.piece(), pose_, units_.profiler.constantSpeed(),
@@ -70,9 +73,11 @@ std::string PeriodPlanner::brakeDetail() const {
   return detail;
 }
 
-void PeriodPlanner::settle(int* budget) {
+// Bounded without a budget: each pass starts a command from the FIFO, ends one or begins its
+// brake (once a command).
+void PeriodPlanner::settle() {
   ExecutingMotion& motion = units_.motion;
-  while ((*budget)-- > 0) {
+  for (;;) {
     if (!motion.executing()) {
       if (units_.fifo.empty()) return;
       start(units_.fifo.pop());
@@ -113,27 +118,50 @@ void PeriodPlanner::advance(double dt) {
   time_ += dt;
 }
 
+void PeriodPlanner::coalesceSignals() {
+  IntervalSignals& signals = units_.signals;
+  for (Interval interval : {Interval::kSSI, Interval::kDDI}) {
+    const IntervalSignal& signal = signals[interval];
+    if (!signal.active) continue;
+    // On one piece the value is monotonic except at most one reversal: the net thresholds
+    // passed (a lower bound of the crossings when it reverses).
+    const double moved = signalledValue(interval, pose_) - signal.reference;
+    const double count = std::floor(std::abs(moved) / signal.interval);
+    if (!(count >= 1.0)) continue;
+    const double threshold = signal.reference + std::copysign(count * signal.interval, moved);
+    signals.passed(interval, IntervalSignals::Crossing{0.0, threshold});
+    const ExecutingMotion& motion = units_.motion;
+    Reply reply = makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
+                                  motion.tag(), time_, cursorStatus());
+    reply.detail = "coalesced " + formatNumber(count) + " signals";
+    units_.log.plan(std::move(reply));
+  }
+}
+
 void PeriodPlanner::plan(double period) {
   ExecutingMotion& motion = units_.motion;
   IntervalSignals& signals = units_.signals;
   const double end = time_ + period;
   units_.written.clear();
-  int budget = kMaxEventsPerPeriod;
-  settle(&budget);
+  settle();
   // The status of the tick instant, before later commands of the period latch anything.
   units_.status = units_.measuredStatus();
   motion.markTick();
   signals.markTick();
-  while (time_ < end && budget-- > 0) {
+  while (time_ < end) {
+    const bool coalescing = signal_budget_ <= 0;
     const double h = std::min(end - time_, units_.profiler.timeToBreakpoint());
     // The earliest event of each kind on this piece; each search stops at the earliest so far.
     const ConditionModel piece = model();
     const std::optional<ExecutingMotion::Reached> condition = motion.firstReached(piece, h);
     double te = condition ? condition->time : h;
-    const std::optional<IntervalSignals::Crossing> ssi = signals.locate(Interval::kSSI, piece, te);
-    if (ssi) te = std::min(te, ssi->time);
-    const std::optional<IntervalSignals::Crossing> ddi = signals.locate(Interval::kDDI, piece, te);
-    if (ddi) te = std::min(te, ddi->time);
+    std::optional<IntervalSignals::Crossing> ssi, ddi;
+    if (!coalescing) {
+      ssi = signals.locate(Interval::kSSI, piece, te);
+      if (ssi) te = std::min(te, ssi->time);
+      ddi = signals.locate(Interval::kDDI, piece, te);
+      if (ddi) te = std::min(te, ddi->time);
+    }
     const std::optional<double> brake = motion.brakeInstant(piece, te);
     if (brake) te = std::min(te, *brake);
 
@@ -151,10 +179,12 @@ void PeriodPlanner::plan(double period) {
     auto here = [&](double t) { return t <= now + kSameInstant * period; };
     auto signalIfHere = [&](Interval interval, const std::optional<IntervalSignals::Crossing>& c) {
       if (!c || !here(c->time)) return;
+      --signal_budget_;
       signals.passed(interval, *c);
       units_.log.plan(makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
                                       motion.tag(), time_, cursorStatus()));
     };
+    if (coalescing) coalesceSignals();
     signalIfHere(Interval::kSSI, ssi);
     signalIfHere(Interval::kDDI, ddi);
     if (condition && here(condition->time)) {
@@ -162,7 +192,7 @@ void PeriodPlanner::plan(double period) {
     } else if (brake && here(*brake)) {
       motion.beginBrake(&units_.profiler);
     }
-    settle(&budget);
+    settle();
   }
 }
 

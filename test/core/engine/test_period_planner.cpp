@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace yamabico_leg {
 namespace core {
@@ -97,6 +99,81 @@ TEST_F(PeriodPlannerTest, WritesAContiguousProfileInJointUnits) {
   EXPECT_NEAR(w[2].start, std::sqrt(0.4), 1e-12);
   EXPECT_NEAR(w[2].right_acceleration, -0.5 / 0.05, 1e-12);
   EXPECT_NEAR(w.back().start, std::sqrt(0.4) + 2.0 * (std::sqrt(0.1) - std::sqrt(0.05)), 1e-12);
+}
+
+// The signals a plan made: one each, or a coalesced reply's count ("coalesced N signals").
+struct SignalCount {
+  double total = 0.0;
+  int replies = 0;
+  int coalesced_replies = 0;
+};
+
+SignalCount countSignals(const std::vector<Reply>& replies) {
+  SignalCount n;
+  const std::string prefix = "coalesced ";
+  for (const Reply& r : replies) {
+    if (r.kind != Reply::Kind::kSignal) continue;
+    ++n.replies;
+    if (r.detail.rfind(prefix, 0) == 0) {
+      ++n.coalesced_replies;
+      n.total += std::stod(r.detail.substr(prefix.size()));
+    } else {
+      n.total += 1.0;
+    }
+  }
+  return n;
+}
+
+// The period [0, 1 s] of the fixture's commands, its profile and terminations checked by hand
+// (the file's header): complete, whatever the signals did.
+void expectTheWholePeriodPlanned(const EngineUnits& units, const std::vector<Reply>& out) {
+  double end = 0.0;
+  for (const WheelSegment& s : units.written) {
+    EXPECT_NEAR(s.start, end, 1e-12);
+    end = s.end();
+  }
+  EXPECT_NEAR(end, 1.0, 1e-12) << "the period's wheel profile was cut";
+  const double t2 = std::sqrt(0.4);
+  EXPECT_NEAR(units.profiler.right(), 0.5 * t2 - 0.5 * (1.0 - t2), 1e-12);
+  EXPECT_EQ(units.motion.id(), 2u);
+  int terminated = 0;
+  for (const Reply& r : out) {
+    if (r.kind != Reply::Kind::kTerminated) continue;
+    ++terminated;
+    EXPECT_EQ(r.command_id, 1u);
+    EXPECT_NEAR(r.time, t2, 1e-12);
+    EXPECT_NEAR(r.status.sso, 0.1, 1e-12);
+  }
+  EXPECT_EQ(terminated, 1);
+}
+
+// SS at 1 s: 0.1 + sqrt(0.1) u - 0.25 u^2 with u = 1 - sqrt(0.4): 0.18245553203 m. With SSI =
+// 1e-7 that is 1824555 signals, past the default budget of 100000: before the safety net the
+// plan stopped there (at SS = 0.01, t = 0.2 s), the profile and the SSO = 0.1 termination lost.
+TEST_F(PeriodPlannerTest, ASignalStormIsCoalescedAndNeverCutsTheProfile) {
+  units_.signals.set(Interval::kSSI, 1e-7, PathState{});
+  PeriodPlanner(units_).plan(1.0);
+  units_.log.release(1.0);
+  const std::vector<Reply> out = units_.log.takeReplies();
+  expectTheWholePeriodPlanned(units_, out);
+  const SignalCount n = countSignals(out);
+  EXPECT_GE(n.coalesced_replies, 1);
+  EXPECT_LE(n.replies, PeriodPlanner::kMaxEventsPerPeriod + 10);
+  EXPECT_NEAR(n.total, 1824555.0, 1.0);
+}
+
+// A budget of 0 injected: every signal coalesced, SSI = 1 mm: floor(182.4555) = 182 in all.
+TEST_F(PeriodPlannerTest, AnExhaustedBudgetCoalescesEverySignal) {
+  units_.signals.set(Interval::kSSI, 0.001, PathState{});
+  PeriodPlanner(units_, 0).plan(1.0);
+  units_.log.release(1.0);
+  const std::vector<Reply> out = units_.log.takeReplies();
+  expectTheWholePeriodPlanned(units_, out);
+  const SignalCount n = countSignals(out);
+  EXPECT_EQ(n.coalesced_replies, n.replies);
+  EXPECT_LE(n.replies, 4);  // one a piece at most: start ramp, braking
+  EXPECT_EQ(n.total, 182.0);
+  EXPECT_NEAR(units_.signals[Interval::kSSI].reference, 0.182, 1e-12);
 }
 
 TEST_F(PeriodPlannerTest, FinishWithAnEmptyQueueIdles) {

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <optional>
+#include <string>
 
 #include "yamabico_leg/core/engine/condition_model.h"
+#include "yamabico_leg/core/leg_parameters.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/path_integration.h"
 
@@ -22,6 +24,16 @@ struct IntervalSignal {
 
 // SS for SSI, DD for DDI.
 double signalledValue(Interval interval, const PathState& pose);
+
+// At most this many signals a control period at the fastest possible motion (doc/semantics.md,
+// interval signals): the smallest interval `set` accepts.
+constexpr double kMaxSignalsPerPeriod = 100.0;
+// SSI: max_wheel_speed * period / 100 (m); DDI: (2 * max_wheel_speed / tread) * period / 100
+// (rad), the fastest spin.
+double minimumSignalInterval(Interval interval, const LegParameters& parameters);
+// Why `set (interval, every)` is rejected for these parameters, or nothing.
+std::optional<std::string> checkSignalInterval(Interval interval, double every,
+                                               const LegParameters& parameters);
 
 class IntervalSignals {
  public:

@@ -17,11 +17,16 @@ class PeriodPlanner {
  public:
   // Events at most this far apart are one instant.
   static constexpr double kSameInstant = 1e-12;
-  // A safety net against a pathological event storm in one period (e.g. SSI = 1e-12 m).
+  // A safety net against a signal storm in one period (`set` rejects intervals too small for
+  // the rate, doc/semantics.md, interval signals; predictPath plans with longer periods): past
+  // this many signals, the rest of the period's signals are coalesced, one SIGNAL reply a piece
+  // with their count ("coalesced 123 signals"). The wheel profile and the terminating
+  // conditions are never cut.
   static constexpr int kMaxEventsPerPeriod = 100000;
 
-  // A cursor at the measured pose and time of the last tick.
-  explicit PeriodPlanner(EngineUnits& units);
+  // A cursor at the measured pose and time of the last tick; at most `signal_budget` signal
+  // replies one by one in the period.
+  explicit PeriodPlanner(EngineUnits& units, int signal_budget = kMaxEventsPerPeriod);
 
   // Plans [time, time + period]: fills units.written with the wheel profile, moves the motion,
   // signals and profiler to the period's end and plans the replies of its events. Also sets
@@ -35,12 +40,15 @@ class PeriodPlanner {
   LegVariables cursorStatus() const;
   void start(QueuedCommand queued);
   // Processes everything that happens at the cursor's instant until nothing more does.
-  void settle(int* budget);
+  void settle();
   void advance(double dt);
+  // Budget exhausted: the thresholds the piece just planned has passed, as one reply an interval.
+  void coalesceSignals();
   std::string conditionDetail(const ArmedCondition& armed) const;
   std::string brakeDetail() const;
 
   EngineUnits& units_;
+  int signal_budget_;
   double time_;
   PathState pose_;
 };
