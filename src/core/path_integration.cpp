@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace yamabico_leg {
 namespace core {
@@ -11,13 +13,14 @@ namespace {
 // kMaxTurnPerSubpiece the relative error for v cos(theta) is below 1e-16 (the error term scales
 // as the turn to the 12th power over 12!).
 constexpr int kNodes = 6;
-constexpr double kGaussNodes[kNodes] = {-0.932469514203152, -0.6612093864662645,
+constexpr double kGaussNodes[kNodes] = {-0.932469514203152,  -0.6612093864662645,
                                         -0.2386191860831969, 0.2386191860831969,
                                         0.6612093864662645,  0.932469514203152};
 constexpr double kGaussWeights[kNodes] = {0.1713244923791704, 0.3607615730481386,
                                           0.4679139345726910, 0.4679139345726910,
                                           0.3607615730481386, 0.1713244923791704};
 constexpr double kMaxTurnPerSubpiece = 0.5;  // rad
+constexpr double kMaxSubpieces = 1e8;        // far below INT_MAX
 
 // Largest |p(t)| for t in [0, h] for a quadratic p.
 double maxAbs(const SpeedPolynomial& p, double h) {
@@ -64,6 +67,15 @@ PathState advancePath(const PathState& start, const WheelSpeedPiece& piece, doub
     }
   }
   const double turn = maxAbs(w, duration) * duration;
+  // A non-finite or astronomically large turn (wheel speeds near the double range) has no
+  // meaningful path and would overflow the int conversion: refuse it. The command ranges
+  // (doc/semantics.md, value ranges) keep every accepted command far below this.
+  if (!std::isfinite(turn) || !std::isfinite(end.s) || turn > kMaxTurnPerSubpiece * kMaxSubpieces) {
+    throw std::invalid_argument("advancePath: the piece turns by " + std::to_string(turn) +
+                                " rad in " + std::to_string(duration) +
+                                " s (non-finite or beyond " + std::to_string(kMaxSubpieces) +
+                                " sub-pieces)");
+  }
   const int subpieces = std::max(1, static_cast<int>(std::ceil(turn / kMaxTurnPerSubpiece)));
   const double width = duration / subpieces;
   double dx = 0.0;

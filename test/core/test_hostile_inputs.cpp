@@ -217,6 +217,43 @@ TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
   EXPECT_EQ(count(Kind::kAccepted), 1);
 }
 
+// Fuzzer finding (invariant idle-status: "status command_id 2, the replies say 0 executes"): a
+// command whose whole transient is shorter than the instant the tick releases (1e-12 s) starts
+// and ends within the tick: from rest to 1e-13 m/s at a = 0.5 takes 2e-13 s, so `until CNS` ends
+// it then. Its STARTED and TERMINATED replies come out with the tick, so the tick's status must
+// say that nothing executes (it said the command executed). The fuzz input was a
+// `turn with 1e-300 in 1e-314 until CNS`, now out of the radius range.
+TEST_F(HostileInputTest, ACommandEndingWithinTheTickInstantIsNotTheTicksStatus) {
+  tick();
+  const ExecuteResult r = exec("gostraight in 1e-13 until CNS");
+  ASSERT_TRUE(r.success) << r.message;
+  tick();
+  ASSERT_NE(find(Kind::kStarted, r.ids[0]), nullptr);
+  ASSERT_NE(find(Kind::kTerminated, r.ids[0]), nullptr);
+  EXPECT_EQ(engine_->status().command_id, 0u);
+  EXPECT_EQ(engine_->status().queued, 0u);
+}
+
+// An absolute `and stop` target behind the motion is found when the command starts: SS = 5
+// already, moving forward to SS = 1 can never be reached. The command is ABORTED with
+// "behind the motion", the queue CANCELLED, and the leg idles at rest.
+TEST_F(HostileInputTest, AnAbsoluteAndStopTargetBehindTheMotionAbortsAtTheStart) {
+  tick();
+  ASSERT_TRUE(exec("update (SS, 5)").success);
+  const ExecuteResult r = exec("gostraight in 0.3 until SS = 1 and stop; gostraight in 0.2");
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.ids.size(), 2u);
+  ASSERT_TRUE(runUntilIdle(2.0)) << "the command never ended";
+  const Reply* aborted = find(Kind::kAborted, r.ids[0]);
+  ASSERT_NE(aborted, nullptr);
+  EXPECT_NE(aborted->detail.find("and stop"), std::string::npos) << aborted->detail;
+  EXPECT_NE(aborted->detail.find("behind the motion"), std::string::npos) << aborted->detail;
+  EXPECT_NE(find(Kind::kCancelled, r.ids[1]), nullptr);
+  EXPECT_EQ(find(Kind::kStarted, r.ids[1]), nullptr);
+  // Aborted at its start from rest: it never moved.
+  EXPECT_NEAR(engine_->status().ss, 5.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace yamabico_leg

@@ -37,6 +37,42 @@ void PeriodPlanner::start(QueuedCommand queued) {
   units_.log.plan(
       makeReply(Reply::Kind::kStarted, time_, cursorStatus(), motion.id(), motion.tag(), note),
       sample);
+  if (const std::optional<std::string> behind = absoluteStopBehind()) abortBehind(*behind);
+}
+
+// An absolute `and stop` target (SS, DD) is only known to be behind the motion at the start
+// (doc/semantics.md, and stop; offset targets are rejected when the text is parsed).
+std::optional<std::string> PeriodPlanner::absoluteStopBehind() const {
+  const ExecutingMotion& motion = units_.motion;
+  if (!motion.command().stop) return std::nullopt;
+  const TerminatingCondition& c = motion.stopCondition().condition;
+  if (c.kind != TerminatingCondition::Kind::kVariable ||
+      (c.variable != Variable::kSS && c.variable != Variable::kDD)) {
+    return std::nullopt;
+  }
+  const double here = c.variable == Variable::kSS ? pose_.s : pose_.theta;
+  const double way = c.value - here;
+  if (std::abs(way) <= kArmTolerance) return std::nullopt;  // reached at once
+  const int direction = offsetDirection(motion.command(), c.variable);
+  if (direction == (way > 0.0 ? 1 : -1)) return std::nullopt;
+  return "and stop: until " + c.describe() + ": the target is behind the motion (" +
+         variableName(c.variable) + " is " + shortNumber(here) +
+         (direction == 0 ? " and the command does not move it)"
+                         : std::string(" and goes ") + (direction > 0 ? "up)" : "down)"));
+}
+
+// ABORTED at its start, the queue CANCELLED (like LegEngine::abort), but the wheels come to rest
+// on a controlled ramp at `acceleration` (the idle targets), not a step: the base is trusted.
+void PeriodPlanner::abortBehind(const std::string& detail) {
+  ExecutingMotion& motion = units_.motion;
+  units_.log.plan(
+      makeReply(Reply::Kind::kAborted, time_, cursorStatus(), motion.id(), motion.tag(), detail));
+  motion.idle(&units_.profiler);
+  while (!units_.fifo.empty()) {
+    const QueuedCommand q = units_.fifo.pop();
+    units_.log.plan(makeReply(Reply::Kind::kCancelled, time_, cursorStatus(), q.id, q.command.tag,
+                              "cancelled: " + detail));
+  }
 }
 
 void PeriodPlanner::finish(Reply::Kind kind, const std::string& detail) {
@@ -148,6 +184,7 @@ void PeriodPlanner::plan(double period) {
   units_.status = units_.measuredStatus();
   motion.markTick();
   signals.markTick();
+  const double tick_time = time_;
   while (time_ < end) {
     const bool coalescing = signal_budget_ <= 0;
     const double h = std::min(end - time_, units_.profiler.timeToBreakpoint());
@@ -193,6 +230,12 @@ void PeriodPlanner::plan(double period) {
       motion.beginBrake(&units_.profiler);
     }
     settle();
+    // Replies within kSameInstant of the tick are released with it (LegEngine::tick): a command
+    // started and ended in that instant (a transient below 1e-12 s) is not the tick's command.
+    if (time_ <= tick_time + kSameInstant) {
+      units_.status.command_id = motion.id();
+      units_.status.queued = static_cast<uint32_t>(units_.fifo.waiting());
+    }
   }
 }
 

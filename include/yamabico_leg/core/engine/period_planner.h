@@ -5,6 +5,7 @@
 // it lives for one call.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "yamabico_leg/core/engine/engine_units.h"
@@ -39,6 +40,9 @@ class PeriodPlanner {
   ConditionModel model() const;
   LegVariables cursorStatus() const;
   void start(QueuedCommand queued);
+  // Why the started command's absolute `and stop` target can never be reached, or nothing.
+  std::optional<std::string> absoluteStopBehind() const;
+  void abortBehind(const std::string& detail);
   // Processes everything that happens at the cursor's instant until nothing more does.
   void settle();
   void advance(double dt);
