@@ -217,6 +217,18 @@ TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
   EXPECT_EQ(count(Kind::kAccepted), 1);
 }
 
+// The smallest intervals the rate allows (doc/semantics.md, interval signals), by hand: SSI
+// 1 m/s * 0.01 s / 100 = 1e-4 m; DDI (2 * 1 / 0.36) rad/s * 0.01 s / 100 = 5.5556e-4 rad. Below
+// them the whole text is rejected, naming the interval, the value and the minimum.
+TEST_F(HostileInputTest, IntervalsBelowTheRatesMinimumRejectTheWholeText) {
+  expectRejected("gostraight in 0.1; set (DDI, 5e-4)", "DDI");
+  expectRejected("gostraight in 0.1; set (DDI, 5e-4)", "at least 0.000555555555");
+  expectRejected("set (SSI, 9.9e-5); gostraight in 0.1", "at least 0.0001");
+  expectRejected("set (SSI, 9.9e-5); gostraight in 0.1", "9.9e-05");
+  EXPECT_FALSE(engine_->busy());
+  EXPECT_TRUE(exec("set (SSI, 1e-4); set (DDI, 5.6e-4)").success);
+}
+
 // Fuzzer finding (invariant idle-status: "status command_id 2, the replies say 0 executes"): a
 // command whose whole transient is shorter than the instant the tick releases (1e-12 s) starts
 // and ends within the tick: from rest to 1e-13 m/s at a = 0.5 takes 2e-13 s, so `until CNS` ends
