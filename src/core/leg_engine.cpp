@@ -111,8 +111,10 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
   const uint32_t id = u.next_id++;
   u.fifo.push(QueuedCommand{id, command});
   u.status.queued = static_cast<uint32_t>(u.fifo.waiting());
-  u.log.post(makeReply(Reply::Kind::kAccepted, u.measured.time, u.status, id, command.tag,
-                       command.describe()));
+  Reply accepted = makeReply(Reply::Kind::kAccepted, u.measured.time, u.status, id, command.tag,
+                             command.describe());
+  accepted.command = command;
+  u.log.post(std::move(accepted));
   result.success = true;
   result.ids.push_back(id);
   return result;

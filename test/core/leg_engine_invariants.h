@@ -2,8 +2,10 @@
 // reply stream, the engine's status at each tick, the set-points written to the driver and the
 // simulator's true wheel motion. Every expectation is computed here from doc/semantics.md and the
 // paper's kinematics, never by calling the code under test (the commands are read back from the
-// ACCEPTED reply's text with a parser of this file). Shared by test_leg_engine_properties.cpp and
-// the libFuzzer target fuzz/fuzz_leg_engine.cpp; header-only, gtest-free.
+// ACCEPTED reply's structured command, Reply::command, and converted to this file's own spec
+// types; the ending condition likewise from Reply::condition). Shared by
+// test_leg_engine_properties.cpp and the libFuzzer target fuzz/fuzz_leg_engine.cpp; header-only,
+// gtest-free.
 //
 // Use: wrap the simulator in a CheckingDriver, give it to the engine, and tell the checker about
 // each call: beginTick(t) / afterTick(...) around engine.tick(t), afterExecute(...) after
@@ -140,9 +142,8 @@ inline bool sameStatus(const LegVariables& a, const LegVariables& b) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// A motion command as this file knows it: written by the test's generator, or read back from the
-// text of an ACCEPTED reply ("turn with -0.5 in 0.3 until DDO = 1.5 and stop", the language with
-// SI numbers and canonical names).
+// A motion command as this file knows it: written by the test's generator, or converted from the
+// command of an ACCEPTED reply (Reply::command, SI numbers, canonical names).
 
 struct ConditionSpec {
   enum Kind { kVariable, kSpeed, kStraight, kConstantSpeed };
@@ -159,61 +160,36 @@ struct MotionSpec {
   bool stop = false;
 };
 
-inline bool parseNumber(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size();
+inline ConditionSpec conditionSpec(const TerminatingCondition& c) {
+  ConditionSpec spec;
+  switch (c.kind) {
+    case TerminatingCondition::Kind::kVariable:
+      spec.kind = ConditionSpec::kVariable;
+      spec.variable = variableName(c.variable);
+      spec.value = c.value;
+      break;
+    case TerminatingCondition::Kind::kSpeed:
+      spec.kind = ConditionSpec::kSpeed;
+      spec.value = c.value;
+      break;
+    case TerminatingCondition::Kind::kStraight:
+      spec.kind = ConditionSpec::kStraight;
+      break;
+    case TerminatingCondition::Kind::kConstantSpeed:
+      spec.kind = ConditionSpec::kConstantSpeed;
+      break;
+  }
+  return spec;
 }
 
-inline std::optional<MotionSpec> parseDescription(const std::string& text) {
-  std::istringstream is(text);
-  std::vector<std::string> w;
-  for (std::string token; is >> token;) w.push_back(token);
-  std::size_t i = 0;
-  auto next = [&]() -> std::string { return i < w.size() ? w[i++] : std::string(); };
-  MotionSpec m;
-  m.operation = next();
-  if (m.operation != "gostraight" && m.operation != "turn" && m.operation != "spin") {
-    return std::nullopt;
-  }
-  if (m.operation == "turn") {
-    if (next() != "with" || !parseNumber(next(), &m.radius)) return std::nullopt;
-  }
-  if (next() != "in" || !parseNumber(next(), &m.speed)) return std::nullopt;
-  while (i < w.size() && w[i] == "until") {
-    ++i;
-    ConditionSpec c;
-    const std::string name = next();
-    if (name == "STR") {
-      c.kind = ConditionSpec::kStraight;
-    } else if (name == "CNS") {
-      c.kind = ConditionSpec::kConstantSpeed;
-    } else {
-      c.kind = name == "speed" ? ConditionSpec::kSpeed : ConditionSpec::kVariable;
-      if (c.kind == ConditionSpec::kVariable) {
-        LegVariables probe;
-        if (!field(probe, name)) return std::nullopt;
-        c.variable = name;
-      }
-      if (next() != "=" || !parseNumber(next(), &c.value)) return std::nullopt;
-    }
-    m.until.push_back(c);
-  }
-  if (i < w.size()) {
-    if (next() != "and" || next() != "stop") return std::nullopt;
-    m.stop = true;
-  }
-  if (i != w.size()) return std::nullopt;
-  return m;
-}
-
-// The condition's text as the engine names it in TERMINATED details is compared by value, so the
-// detail is parsed the same way: "SSO = 1.25", "speed = 0", "STR", "CNS".
-inline std::optional<ConditionSpec> parseConditionDetail(const std::string& detail) {
-  std::optional<MotionSpec> m = parseDescription("gostraight in 0 until " + detail);
-  if (!m || m->until.size() != 1 || m->stop) return std::nullopt;
-  return m->until.front();
+inline MotionSpec motionSpec(const MotionCommand& m) {
+  MotionSpec spec;
+  spec.operation = operationName(m.operation);
+  spec.radius = m.operation == Operation::kTurn ? m.radius : 0.0;
+  spec.speed = m.speed;
+  for (const TerminatingCondition& c : m.until) spec.until.push_back(conditionSpec(c));
+  spec.stop = m.stop;
+  return spec;
 }
 
 inline bool sameCondition(const ConditionSpec& a, const ConditionSpec& b) {
@@ -459,13 +435,13 @@ class Checker {
     const std::size_t outstanding_before = outstanding();
     std::vector<uint32_t> ids;
     std::vector<double> get_values;
-    std::vector<std::string> accepted_details;
+    std::vector<const Reply*> accepted;
     std::size_t errors = 0;
     for (const Reply& r : replies) {
       processReply(r);
       if (r.kind == Reply::Kind::kAccepted && r.command_id != 0) {
         ids.push_back(r.command_id);
-        accepted_details.push_back(r.detail);
+        accepted.push_back(&r);
       }
       if (r.kind == Reply::Kind::kValue && r.detail == "get") get_values.push_back(r.value);
       if (r.kind == Reply::Kind::kError) ++errors;
@@ -494,11 +470,11 @@ class Checker {
                           std::to_string(expect->motions.size()) + " motion commands");
         } else {
           for (std::size_t i = 0; i < ids.size(); ++i) {
-            const std::optional<MotionSpec> got = parseDescription(accepted_details[i]);
+            const std::optional<MotionCommand>& got = accepted[i]->command;
             std::string why;
-            if (got && !sameMotion(*got, expect->motions[i], &why)) {
+            if (got && !sameMotion(motionSpec(*got), expect->motions[i], &why)) {
               fail("parse", "command " + std::to_string(ids[i]) + " accepted as '" +
-                                accepted_details[i] + "': " + why + " differs");
+                                accepted[i]->detail + "': " + why + " differs");
             }
           }
         }
@@ -873,27 +849,22 @@ class Checker {
 
   void checkTerminated(const Reply& r, Record& c) {
     ++stats_.terminated;
-    if (r.detail == "terminate") return;
-    if (!c.spec) return;
-    const MotionSpec& m = *c.spec;
-    // "SSO = 0.1 (and stop: at rest 0.15 past the target: ...)": the condition, and the miss.
-    std::string detail = r.detail;
-    std::optional<double> reported_miss;
-    bool reported_past = false;
-    const std::size_t note = detail.find(" (and stop: at rest ");
-    if (note != std::string::npos) {
-      const std::string rest = detail.substr(note + std::string(" (and stop: at rest ").size());
-      reported_miss = std::strtod(rest.c_str(), nullptr);
-      reported_past = rest.find(" past the target") != std::string::npos;
-      detail = detail.substr(0, note);
-    }
-    const std::optional<ConditionSpec> named = parseConditionDetail(detail);
-    if (!named) {
-      fail("terminated-condition", "TERMINATED detail '" + r.detail + "' names no condition");
+    // Ended by `terminate`, or by a condition the reply names (with the `and stop` miss).
+    if (!r.condition) {
+      if (r.detail != "terminate") {
+        fail("terminated-condition", "TERMINATED '" + r.detail + "' names no condition");
+      }
       return;
     }
+    if (r.detail == "terminate") {
+      fail("terminated-condition", "TERMINATED by 'terminate' names a condition");
+    }
+    if (!c.spec) return;
+    const MotionSpec& m = *c.spec;
+    const std::optional<double>& reported_miss = r.stop_miss;  // signed: > 0 past the target
+    const ConditionSpec named = conditionSpec(*r.condition);
     bool found = false;
-    for (const ConditionSpec& cond : m.until) found = found || sameCondition(cond, *named);
+    for (const ConditionSpec& cond : m.until) found = found || sameCondition(cond, named);
     if (!found) {
       fail("terminated-condition",
            "TERMINATED by '" + r.detail + "', not a condition of " + std::to_string(r.command_id));
@@ -902,7 +873,7 @@ class Checker {
     ++stats_.by_condition;
     const std::string who = "command " + std::to_string(r.command_id) + " TERMINATED by '" +
                             r.detail + "' with status " + statusText(r.status);
-    const ConditionSpec& cond = *named;
+    const ConditionSpec& cond = named;
     if (cond.kind == ConditionSpec::kStraight) {
       if (std::abs(r.status.vr - r.status.vl) > kStraightTolerance || !r.status.str) {
         fail("terminated-condition", who);
@@ -919,7 +890,8 @@ class Checker {
     const bool jumped = cond.kind == ConditionSpec::kVariable && isAbsolute(cond.variable) &&
                         c.updated.count(cond.variable);
     const double overshoot = jumped ? 0.0 : stopOvershoot(c);
-    if (reported_miss && (!m.stop || jumped || overshoot <= kValueTolerance || !reported_past)) {
+    if (reported_miss &&
+        (!m.stop || jumped || overshoot <= kValueTolerance || *reported_miss <= 0)) {
       fail("terminated-condition", who + ": 'and stop' reports a miss of " + num(*reported_miss) +
                                        ", the start speeds give " + num(overshoot) +
                                        " past the target");
@@ -936,7 +908,8 @@ class Checker {
       if (!reported_miss ||
           std::abs(*reported_miss - overshoot) > 1e-5 * overshoot + kValueTolerance) {
         fail("terminated-condition",
-             who + ": the detail does not report the miss of " + num(overshoot));
+             who + ": the reply does not report the miss of " + num(overshoot) +
+                 (reported_miss ? " (reports " + num(*reported_miss) + ")" : std::string()));
       }
     } else if (!jumped) {
       ++stats_.exact_checked;
@@ -991,6 +964,14 @@ class Checker {
     }
     last_reply_time_ = std::max(last_reply_time_, r.time);
     const uint32_t id = r.command_id;
+    // The structured fields belong to one kind of reply each (reply.h).
+    if (r.command && !(r.kind == Reply::Kind::kAccepted && id != 0)) {
+      fail("parse", "a command on a reply other than a motion command's ACCEPTED: " + what());
+    }
+    if ((r.condition || r.stop_miss) && r.kind != Reply::Kind::kTerminated) {
+      fail("terminated-condition",
+           "a condition or miss on a reply other than TERMINATED: " + what());
+    }
     switch (r.kind) {
       case Reply::Kind::kAccepted: {
         if (id == 0) {
@@ -1005,8 +986,11 @@ class Checker {
         }
         while (commands_.size() < id) commands_.emplace_back();
         Record& c = commands_[id - 1];
-        c.spec = parseDescription(r.detail);
-        if (!c.spec) fail("parse", "ACCEPTED detail is not a motion command: " + what());
+        if (r.command) {
+          c.spec = motionSpec(*r.command);
+        } else {
+          fail("parse", "ACCEPTED of a motion command without the command: " + what());
+        }
         break;
       }
       case Reply::Kind::kStarted: {

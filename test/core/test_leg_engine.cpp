@@ -660,6 +660,60 @@ TEST_F(LegEngineTest, AndStopInsideBrakingDistanceKeepsTheAccelerationAndReports
   EXPECT_NEAR(statusAtTick(1.2).vr, 0.5 - 0.5 * 0.2, kExact);
   EXPECT_NE(end.detail.find("SSO = 0.1"), std::string::npos) << end.detail;
   EXPECT_NE(end.detail.find("0.15 past the target"), std::string::npos) << end.detail;
+  ASSERT_TRUE(end.condition);
+  EXPECT_EQ(end.condition->variable, Variable::kSSO);
+  EXPECT_EQ(end.condition->value, 0.1);
+  ASSERT_TRUE(end.stop_miss);
+  EXPECT_NEAR(*end.stop_miss, 0.15, kExact);
+}
+
+// ACCEPTED and TERMINATED carry what their detail says as data (reply.h): the command as
+// parsed (90deg is pi / 2 rad, acos 0), the condition that ended it (the second one of command 2:
+// the wheels cruise at 0.2 m/s, XXO reaches 100 m long after SSO reaches 0.1 m), and no `and stop`
+// miss. `terminate` names no condition.
+TEST_F(LegEngineTest, RepliesCarryTheCommandAndTheEndingConditionAsData) {
+  run("turn with 0.5 in 0.3 until DDO = 90deg;\n"
+      "gostraight in 0.2 until XXO = 100 until SSO = 0.1 and stop;\n"
+      "gostraight in 0.2");
+  ASSERT_FALSE(idle_);  // the third never ends
+  const Reply turn = one(Kind::kAccepted, 1);
+  ASSERT_TRUE(turn.command);
+  EXPECT_EQ(turn.command->operation, Operation::kTurn);
+  EXPECT_EQ(turn.command->radius, 0.5);
+  EXPECT_EQ(turn.command->speed, 0.3);
+  ASSERT_EQ(turn.command->until.size(), 1u);
+  EXPECT_EQ(turn.command->until[0].kind, TerminatingCondition::Kind::kVariable);
+  EXPECT_EQ(turn.command->until[0].variable, Variable::kDDO);
+  EXPECT_NEAR(turn.command->until[0].value, std::acos(0.0), 1e-15);
+  EXPECT_FALSE(turn.command->stop);
+  const Reply go = one(Kind::kAccepted, 2);
+  ASSERT_TRUE(go.command);
+  EXPECT_EQ(go.command->operation, Operation::kGoStraight);
+  ASSERT_EQ(go.command->until.size(), 2u);
+  EXPECT_EQ(go.command->until[0].variable, Variable::kXXO);
+  EXPECT_EQ(go.command->until[0].value, 100.0);
+  EXPECT_EQ(go.command->until[1].variable, Variable::kSSO);
+  EXPECT_TRUE(go.command->stop);
+
+  const Reply end1 = one(Kind::kTerminated, 1);
+  ASSERT_TRUE(end1.condition);
+  EXPECT_EQ(end1.condition->variable, Variable::kDDO);
+  EXPECT_NEAR(end1.condition->value, std::acos(0.0), 1e-15);
+  EXPECT_FALSE(end1.stop_miss);
+  const Reply end2 = one(Kind::kTerminated, 2);
+  ASSERT_TRUE(end2.condition);
+  EXPECT_EQ(end2.condition->variable, Variable::kSSO);
+  EXPECT_EQ(end2.condition->value, 0.1);
+  EXPECT_FALSE(end2.stop_miss);  // 0.2 m/s brakes in 0.04 m < 0.1 m: rests on the target
+  for (const Reply& r : replies_) {
+    EXPECT_TRUE(r.kind == Kind::kAccepted || !r.command) << replyKindName(r.kind);
+    EXPECT_TRUE(r.kind == Kind::kTerminated || !r.condition) << replyKindName(r.kind);
+  }
+  exec("terminate");
+  tickOnce();
+  const Reply end3 = one(Kind::kTerminated, 3);
+  EXPECT_EQ(end3.detail, "terminate");
+  EXPECT_FALSE(end3.condition);
 }
 
 TEST_F(LegEngineTest, AndStopSpinRestsExactlyAtDdoTarget) {

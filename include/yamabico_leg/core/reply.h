@@ -6,6 +6,7 @@
 #include <string>
 
 #include "yamabico_leg/core/leg_variables.h"
+#include "yamabico_leg/core/motion_command.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -31,6 +32,13 @@ struct Reply {
   double value = 0.0;
   double time = 0.0;    // s, the instant of the event (inside a control period)
   LegVariables status;  // at that instant
+  // What `detail` says, as data, for code that must not read text (the test oracle). Core only:
+  // not in Reply.msg.
+  std::optional<MotionCommand> command;  // ACCEPTED of a motion command: the command queued
+  std::optional<TerminatingCondition> condition;  // TERMINATED by a condition: that condition
+  // TERMINATED of an `and stop` command that came to rest off its target (the detail's "at rest
+  // X past / short of the target"): the signed distance past it, < 0 when short of it.
+  std::optional<double> stop_miss;
 };
 
 const char* replyKindName(Reply::Kind kind);  // "ACCEPTED", ...

@@ -36,10 +36,15 @@ void PeriodPlanner::start(QueuedCommand queued) {
       sample);
 }
 
-void PeriodPlanner::finish(Reply::Kind kind, const std::string& detail) {
+void PeriodPlanner::finish(Reply::Kind kind, const std::string& detail,
+                           const std::optional<TerminatingCondition>& condition,
+                           std::optional<double> stop_miss) {
   ExecutingMotion& motion = units_.motion;
   if (motion.executing()) {
-    units_.log.plan(makeReply(kind, time_, cursorStatus(), motion.id(), motion.tag(), detail));
+    Reply reply = makeReply(kind, time_, cursorStatus(), motion.id(), motion.tag(), detail);
+    reply.condition = condition;
+    reply.stop_miss = stop_miss;
+    units_.log.plan(std::move(reply));
   }
   if (!units_.fifo.empty()) {
     start(units_.fifo.pop());
@@ -52,18 +57,23 @@ std::string PeriodPlanner::conditionDetail(const ArmedCondition& armed) const {
   return units_.log.quiet() ? std::string() : armed.condition.describe();
 }
 
-// The TERMINATED detail of an `and stop` command at rest, with its miss when the braking distance
-// was longer than the way left.
-std::string PeriodPlanner::brakeDetail() const {
+std::optional<double> PeriodPlanner::stopMiss() const {
   const ExecutingMotion& motion = units_.motion;
   const ArmedCondition& armed = motion.stopCondition();
-  std::string detail = conditionDetail(armed);
-  if (units_.log.quiet()) return detail;
   const double miss =
       model().value(armed.condition, motion.latch(), motion.spin()) - armed.condition.value;
-  if (std::abs(miss) > kArmTolerance) {
-    detail += " (and stop: at rest " + shortNumber(std::abs(miss)) +
-              (armed.side * miss > 0 ? " past" : " short of") +
+  if (std::abs(miss) <= kArmTolerance) return std::nullopt;
+  return armed.side * miss > 0 ? std::abs(miss) : -std::abs(miss);
+}
+
+// The TERMINATED detail of an `and stop` command at rest, with its miss when the braking distance
+// was longer than the way left.
+std::string PeriodPlanner::brakeDetail(std::optional<double> stop_miss) const {
+  std::string detail = conditionDetail(units_.motion.stopCondition());
+  if (units_.log.quiet()) return detail;
+  if (stop_miss) {
+    detail += " (and stop: at rest " + shortNumber(std::abs(*stop_miss)) +
+              (*stop_miss > 0 ? " past" : " short of") +
               " the target: the braking distance at acceleration " +
               shortNumber(units_.parameters.acceleration) + " was longer than the way left)";
   }
@@ -79,12 +89,14 @@ void PeriodPlanner::settle(int* budget) {
       continue;
     }
     if (motion.brakeDone(units_.profiler)) {
-      finish(Reply::Kind::kTerminated, brakeDetail());
+      const std::optional<double> miss = stopMiss();
+      finish(Reply::Kind::kTerminated, brakeDetail(miss), motion.stopCondition().condition, miss);
       continue;
     }
     const ConditionModel here = model();
     if (const std::optional<std::size_t> i = motion.satisfiedNow(here)) {
-      finish(Reply::Kind::kTerminated, conditionDetail(motion.armed()[*i]));
+      finish(Reply::Kind::kTerminated, conditionDetail(motion.armed()[*i]),
+             motion.armed()[*i].condition);
       continue;
     }
     const std::optional<double> t = motion.brakeInstant(here, 0.0);
@@ -158,7 +170,8 @@ void PeriodPlanner::plan(double period) {
     signalIfHere(Interval::kSSI, ssi);
     signalIfHere(Interval::kDDI, ddi);
     if (condition && here(condition->time)) {
-      finish(Reply::Kind::kTerminated, conditionDetail(motion.armed()[condition->index]));
+      const ArmedCondition& ended = motion.armed()[condition->index];
+      finish(Reply::Kind::kTerminated, conditionDetail(ended), ended.condition);
     } else if (brake && here(*brake)) {
       motion.beginBrake(&units_.profiler);
     }

@@ -64,6 +64,10 @@ TEST_F(PeriodPlannerTest, EventsAtTheirInstantsInOrder) {
   EXPECT_EQ(out[3].kind, Reply::Kind::kTerminated);
   EXPECT_EQ(out[3].command_id, 1u);
   EXPECT_EQ(out[3].detail, "SSO = 0.1");
+  ASSERT_TRUE(out[3].condition);
+  EXPECT_EQ(out[3].condition->variable, Variable::kSSO);
+  EXPECT_EQ(out[3].condition->value, 0.1);
+  EXPECT_FALSE(out[3].stop_miss);
   EXPECT_NEAR(out[3].time, t2, 1e-12);
   EXPECT_NEAR(out[3].status.sso, 0.1, 1e-12);
   EXPECT_EQ(out[4].kind, Reply::Kind::kStarted);
@@ -115,6 +119,7 @@ TEST_F(PeriodPlannerTest, FinishWithAnEmptyQueueIdles) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[1].kind, Reply::Kind::kTerminated);
   EXPECT_NEAR(out[1].time, 0.1, 1e-15);  // at the planner's cursor, the period's end
+  EXPECT_FALSE(out[1].condition);        // ended by no condition
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // it lives for one call.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "yamabico_leg/core/engine/engine_units.h"
@@ -27,8 +28,11 @@ class PeriodPlanner {
   // signals and profiler to the period's end and plans the replies of its events. Also sets
   // units.status to the tick instant's and marks the tick for an abort's rollback.
   void plan(double period);
-  // Ends the executing command with a reply of `kind` and starts the next one (or idles).
-  void finish(Reply::Kind kind, const std::string& detail);
+  // Ends the executing command with a reply of `kind` and starts the next one (or idles). A
+  // TERMINATED by a condition names it in `condition` (and the `and stop` miss in `stop_miss`).
+  void finish(Reply::Kind kind, const std::string& detail,
+              const std::optional<TerminatingCondition>& condition = std::nullopt,
+              std::optional<double> stop_miss = std::nullopt);
 
  private:
   ConditionModel model() const;
@@ -38,7 +42,10 @@ class PeriodPlanner {
   void settle(int* budget);
   void advance(double dt);
   std::string conditionDetail(const ArmedCondition& armed) const;
-  std::string brakeDetail() const;
+  // The signed distance past its target (< 0: short of it) of an `and stop` command at rest,
+  // when more than kArmTolerance.
+  std::optional<double> stopMiss() const;
+  std::string brakeDetail(std::optional<double> stop_miss) const;
 
   EngineUnits& units_;
   double time_;
