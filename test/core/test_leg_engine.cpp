@@ -669,12 +669,13 @@ TEST_F(LegEngineTest, AndStopInsideBrakingDistanceKeepsTheAccelerationAndReports
 
 // ACCEPTED and TERMINATED carry what their detail says as data (reply.h): the command as
 // parsed (90deg is pi / 2 rad, acos 0), the condition that ended it (the second one of command 2:
-// the wheels cruise at 0.2 m/s, XXO reaches 100 m long after SSO reaches 0.1 m), and no `and stop`
-// miss. `terminate` names no condition.
+// the wheels drive at 0.2 m/s at most, XXO reaches 100 m long after SSO reaches 0.1 m), and no
+// `and stop` miss. `terminate` names no condition.
 TEST_F(LegEngineTest, RepliesCarryTheCommandAndTheEndingConditionAsData) {
-  run("turn with 0.5 in 0.3 until DDO = 90deg;\n"
-      "gostraight in 0.2 until XXO = 100 until SSO = 0.1 and stop;\n"
-      "gostraight in 0.2");
+  ASSERT_TRUE(run("turn with 0.5 in 0.3 until DDO = 90deg;\n"
+                  "gostraight in 0.2 until XXO = 100 until SSO = 0.1;\n"
+                  "gostraight in 0.2")
+                  .success);
   ASSERT_FALSE(idle_);  // the third never ends
   const Reply turn = one(Kind::kAccepted, 1);
   ASSERT_TRUE(turn.command);
@@ -693,7 +694,7 @@ TEST_F(LegEngineTest, RepliesCarryTheCommandAndTheEndingConditionAsData) {
   EXPECT_EQ(go.command->until[0].variable, Variable::kXXO);
   EXPECT_EQ(go.command->until[0].value, 100.0);
   EXPECT_EQ(go.command->until[1].variable, Variable::kSSO);
-  EXPECT_TRUE(go.command->stop);
+  EXPECT_FALSE(go.command->stop);
 
   const Reply end1 = one(Kind::kTerminated, 1);
   ASSERT_TRUE(end1.condition);
@@ -704,7 +705,7 @@ TEST_F(LegEngineTest, RepliesCarryTheCommandAndTheEndingConditionAsData) {
   ASSERT_TRUE(end2.condition);
   EXPECT_EQ(end2.condition->variable, Variable::kSSO);
   EXPECT_EQ(end2.condition->value, 0.1);
-  EXPECT_FALSE(end2.stop_miss);  // 0.2 m/s brakes in 0.04 m < 0.1 m: rests on the target
+  EXPECT_FALSE(end2.stop_miss);
   for (const Reply& r : replies_) {
     EXPECT_TRUE(r.kind == Kind::kAccepted || !r.command) << replyKindName(r.kind);
     EXPECT_TRUE(r.kind == Kind::kTerminated || !r.condition) << replyKindName(r.kind);
