@@ -33,8 +33,11 @@ class PeriodPlanner {
   // signals and profiler to the period's end and plans the replies of its events. Also sets
   // units.status to the tick instant's and marks the tick for an abort's rollback.
   void plan(double period);
-  // Ends the executing command with a reply of `kind` and starts the next one (or idles).
-  void finish(Reply::Kind kind, const std::string& detail);
+  // Ends the executing command with a reply of `kind` and starts the next one (or idles). A
+  // TERMINATED by a condition names it in `condition` (and the `and stop` miss in `stop_miss`).
+  void finish(Reply::Kind kind, const std::string& detail,
+              const std::optional<TerminatingCondition>& condition = std::nullopt,
+              std::optional<double> stop_miss = std::nullopt);
 
  private:
   ConditionModel model() const;
@@ -49,7 +52,10 @@ class PeriodPlanner {
   // Budget exhausted: the thresholds the piece just planned has passed, as one reply an interval.
   void coalesceSignals();
   std::string conditionDetail(const ArmedCondition& armed) const;
-  std::string brakeDetail() const;
+  // The signed distance past its target (< 0: short of it) of an `and stop` command at rest,
+  // when more than kArmTolerance.
+  std::optional<double> stopMiss() const;
+  std::string brakeDetail(std::optional<double> stop_miss) const;
 
   EngineUnits& units_;
   int signal_budget_;
