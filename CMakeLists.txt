@@ -105,6 +105,7 @@ add_library(yamabico_leg_ros
   src/ros/path_visualizer.cpp
   src/ros/leg_publishers.cpp
   src/ros/leg_node.cpp
+  src/ros/master_watch.cpp
   src/ros/ros_parameters.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
@@ -265,6 +266,12 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   yamabico_require_test_files(test/ros/rviz_screenshot.test test/ros/rviz_screenshot.py)
   add_rostest(test/ros/rviz_screenshot.test DEPENDENCIES leg_node yamabico_leg_drivers)
+  # Master restart (doc/contract.md 8): the script runs its own master (rostest's cannot be
+  # killed safely), kills it with SIGKILL and restarts it on the same port.
+  yamabico_require_test_files(test/ros/test_master_restart.py)
+  catkin_run_tests_target(ros master_restart master_restart.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_master_restart.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/master_restart.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_cmd ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
+    DEPENDENCIES leg_node leg_cmd yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
   yamabico_require_test_files(test/tools/leg_teleop.test)
   add_rostest(test/tools/leg_teleop.test DEPENDENCIES leg_teleop)
 
