@@ -21,6 +21,7 @@ bool LegNode::start(std::string* error) {
   publishers_->setTimeOrigin(control_loop_->restartClock());
   publish_queue_.start([this](TickOutput& output) { publishers_->publish(output); }, "leg_publish");
   control_loop_->start(&publish_queue_);
+  master_watch_.start();  // everything is advertised now
   started_ = true;
   return true;
 }
@@ -28,6 +29,7 @@ bool LegNode::start(std::string* error) {
 void LegNode::stop() {
   if (!started_) return;
   started_ = false;
+  master_watch_.stop();
   const bool aborted = control_loop_->stop();
   interface_->shutdown();
   publish_queue_.stop();

@@ -5,6 +5,7 @@
 //   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock
 //                    --- TickOutputQueue (HandoffQueue<TickOutput>) --->
 //   publish thread   LegPublishers  messages, tf, /clock; PathVisualizer: leg/path, leg/markers
+//   master_watch     MasterWatch    re-registers topics and services after a master restart
 //
 // Classes: LegNode. Threads: the main thread only (start(), stop(), the destructor).
 #pragma once
@@ -17,6 +18,7 @@
 #include "control_loop.h"
 #include "leg_interface.h"
 #include "leg_publishers.h"
+#include "master_watch.h"
 #include "node_options.h"
 #include "tick_output.h"
 
@@ -49,6 +51,7 @@ class LegNode {
   std::unique_ptr<LegPublishers> publishers_;
   TickOutputQueue publish_queue_;
   std::unique_ptr<LegInterface> interface_;
+  MasterWatch master_watch_;
 };
 
 }  // namespace yamabico_leg
