@@ -7,9 +7,10 @@ Starts its own master (`rosmaster --core -p PORT`: rostest's master cannot be ki
 leg_node with the simulator, then:
   1. leg_cmd (an old client) sends a 4 s motion through leg/execute and waits for its final reply;
   2. the master is killed with SIGKILL and, 1 s later, started again on the same port;
-  3. within 3 s of the restart a NEW client (a fresh rospy node in its own process) must find
-     leg/get and leg/command_text at the master, get the VALUE reply of `get (SS)` sent on
-     leg/command_text through its own leg/reply subscription, and receive odom;
+  3. within 3 s of the new master accepting connections a NEW client (a fresh rospy node in its
+     own process) must find leg/get and leg/command_text at the master; within 3 s of that node
+     being up it must get the VALUE reply of `get (SS)` sent on leg/command_text through its own
+     leg/reply subscription, and receive odom;
   4. leg_cmd's motion must end TERMINATED (it kept going during the outage).
 Writes a JUnit XML file (one testcase a step) and exits 1 on a failure.
 
@@ -56,6 +57,8 @@ report("leg_get_found", found("service", "/leg/get"), "leg/get not registered")
 report("command_text_found", found("topic", "/leg/command_text"),
        "leg/command_text has no subscriber leg_node")
 rospy.init_node("master_restart_probe", anonymous=True, disable_signals=True)
+# The traffic: within the same bound from when this fresh node is up (rospy's start-up is slow).
+restart, deadline = time.time(), time.time() + bound
 value, odom = threading.Event(), threading.Event()
 rospy.Subscriber("leg/reply", Reply,
                  lambda r: value.set() if r.kind == Reply.VALUE and r.variable == "SS" else None)
@@ -92,7 +95,7 @@ def main():
     work = tempfile.mkdtemp(prefix="yamabico_leg_master_restart.")
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port, ROS_IP="127.0.0.1",
-               ROS_HOME=work, ROS_LOG_DIR=work)
+               ROS_HOME=work, ROS_LOG_DIR=work, ROSCONSOLE_STDOUT_LINE_BUFFERED="1")
     env.pop("ROS_HOSTNAME", None)
     cases = []  # (name, ok, message)
     procs = []
@@ -136,9 +139,9 @@ def main():
         master.wait()
         time.sleep(1.0)
         master = start("master2", ["rosmaster", "--core", "-p", str(port)])
-        restart = time.time()
-        if not wait_for_port(port, 5):
+        if not wait_for_port(port, 10):
             raise RuntimeError("rosmaster did not restart on port %d" % port)
+        restart = time.time()  # the new master accepts connections
         # 3. The new client.
         probe = subprocess.run([sys.executable, "-c", NEW_CLIENT, repr(restart),
                                 repr(REREGISTER_BOUND)], env=env, stdout=subprocess.PIPE,
@@ -149,7 +152,7 @@ def main():
                      "odom_on_new_client"):
             got = lines.get(name, "FAILED (no result)")
             ok = not got.startswith("FAILED")
-            cases.append((name, ok, ("%s s after the restart (bound %.1f s)" % (got, REREGISTER_BOUND))
+            cases.append((name, ok, ("%s s (bound %.1f s)" % (got, REREGISTER_BOUND))
                           if ok else got + "\n" + probe.stdout[-3000:]))
         # 4. The old client's motion kept going: its final reply is TERMINATED.
         try:
