@@ -102,8 +102,11 @@ class LegTeleopInTmux(unittest.TestCase):
 
     def test_hold_release_step_quit(self):
         screens = []
-        self.assertTrue(wait_until(lambda: "publishing on /cmd_vel" in self.tmux.screen(),
-                                   30.0 + SLACK), self.tmux.screen())
+        # The status line is drawn after the help text: wait for it too (a loaded machine showed
+        # the help with no status line yet).
+        idle = "speed 0.200 m/s (max 1.000)  turn 1.000 rad/s (max 2.000)  idle"
+        self.assertTrue(wait_until(lambda: "publishing on /cmd_vel" in self.tmux.screen() and
+                                   idle in self.tmux.screen(), 30.0 + SLACK), self.tmux.screen())
         self.assertTrue(wait_until(lambda: self.recorder.subscriber.get_num_connections() > 0,
                                    30.0 + SLACK), "leg_teleop never connected to cmd_vel")
         screens.append(("started", self.tmux.screen()))
