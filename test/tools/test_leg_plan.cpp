@@ -536,6 +536,15 @@ std::pair<int, long> runForMemory(const std::vector<std::string>& args) {
 // 600,000 ticks with --csv: a row per tick kept in memory would be over 30 MB (56-byte rows); the
 // streamed CSV keeps only a tick's rows.
 TEST(LegPlan, CsvIsStreamedInBoundedMemory) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "under AddressSanitizer freed memory stays in its quarantine (up to 256 MB): "
+                  "the plain build checks the bound";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "under AddressSanitizer freed memory stays in its quarantine (up to 256 MB): "
+                  "the plain build checks the bound";
+#endif
+#endif
   const auto [status, max_rss_kib] = runForMemory(
       {"--rate", "10000", "--duration", "60", "--csv", "/dev/null", "gostraight in 0.2"});
   EXPECT_EQ(status, 0);
