@@ -10,7 +10,9 @@ rejected or a command is ABORTED). With ~output_dir set it also writes what it s
   ros_demo_speeds.png  VR and VL over time from leg/status (the paper's Fig. 6)
 
 Parameters: ~sequence_dir, ~sequences (space-separated names), ~output_dir, ~pause (s between
-sequences), ~timeout (s per sequence, wall time), ~linger (wall s to stay up at the end).
+sequences), ~timeout (s per sequence, wall time), ~linger (wall s to stay up at the end; with
+~output_dir, the file OUTPUT_DIR/.ros_demo_lingering exists meanwhile, so that a screenshot can be
+taken while rviz still shows the whole demo).
 """
 import math
 import os
@@ -108,7 +110,12 @@ class Brain:
         time.sleep(1.0)  # the last markers
         linger = float(rospy.get_param("~linger", 0.0))
         if linger > 0:
-            time.sleep(linger)  # e.g. for a last screenshot of rviz
+            marker = os.path.join(output_dir, ".ros_demo_lingering") if output_dir else None
+            if marker:
+                open(marker, "w").close()  # scripts/ros_demo shoots rviz now
+            time.sleep(linger)
+            if marker and os.path.exists(marker):
+                os.remove(marker)
         if output_dir:
             self.figures(output_dir)
         print("\ndemo_brain: %s" % ("all sequences done" if ok else "FAILED"), flush=True)
