@@ -12,7 +12,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # none of them.
 set(YAMABICO_ROS_COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs urdf pluginlib)
+  tf2 tf2_ros tf2_geometry_msgs urdf pluginlib diagnostic_msgs diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS ${YAMABICO_ROS_COMPONENTS} message_generation)
 # Eigen: the kinematic simulator's 2-D displacements and rotations (in .cpp files only).
 find_package(Eigen3 REQUIRED)
@@ -28,7 +28,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES yamabico_leg_core
   CATKIN_DEPENDS message_runtime roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs
-                 visualization_msgs tf2_ros pluginlib
+                 visualization_msgs tf2_ros pluginlib diagnostic_msgs diagnostic_updater
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -104,6 +104,7 @@ add_library(yamabico_leg_ros
   src/ros/leg_interface.cpp
   src/ros/path_visualizer.cpp
   src/ros/leg_publishers.cpp
+  src/ros/leg_diagnostics.cpp
   src/ros/leg_node.cpp
   src/ros/master_watch.cpp
   src/ros/ros_parameters.cpp
@@ -255,8 +256,13 @@ if(CATKIN_ENABLE_TESTING)
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
   target_link_libraries(test_node_units yamabico_leg_ros)
+  yamabico_require_test_files(test/ros/test_leg_diagnostics.cpp)
+  catkin_add_gtest(test_leg_diagnostics test/ros/test_leg_diagnostics.cpp)
+  target_link_libraries(test_leg_diagnostics yamabico_leg_ros yaml-cpp GTest::gtest_main)
+  target_compile_definitions(test_leg_diagnostics PRIVATE
+    PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver fast_clock)
+          joint_topic_driver fast_clock diagnostics)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)

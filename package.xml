@@ -38,6 +38,8 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>urdf</depend>
   <depend>pluginlib</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>

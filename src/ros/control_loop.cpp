@@ -36,6 +36,17 @@ bool changesQueue(core::Reply::Kind kind) {
   }
 }
 
+DiagnosticsSnapshot diagnosticsBase(const NodeOptions& options) {
+  DiagnosticsSnapshot base;
+  base.control_rate = options.leg.control_rate;
+  base.driver = options.driver;
+  base.capacity = options.leg.fifo_capacity;
+  base.odom_frame = options.odom_frame;
+  base.base_frame = options.base_frame;
+  base.odom_rate = options.odom_rate;
+  return base;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -70,7 +81,8 @@ ControlLoop::ControlLoop(const NodeOptions& options)
     : options_(options),
       period_(options.leg.controlPeriod()),
       rates_(options.status_rate, options.odom_rate, options.path_rate),
-      prediction_(options.prediction_min_interval, period_) {}
+      prediction_(options.prediction_min_interval, period_),
+      diagnostics_(diagnosticsBase(options), period_) {}
 
 ControlLoop::~ControlLoop() { stop(); }
 
@@ -121,6 +133,7 @@ TimeOrigin ControlLoop::restartClock() {
 
 void ControlLoop::start(TickOutputQueue* output) {
   output_ = output;
+  diagnostics_.start(SteadyClock::now(), 0.0);
   running_ = true;
   thread_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "leg_control");
@@ -226,13 +239,17 @@ void ControlLoop::run() {
     const double t = static_cast<double>(k) * period_;
     if (!waitForTick(t)) break;
     const double late = clock_->lateness(t);  // engine seconds
-    if (k > 0) timing_.lateness.add(late);
+    if (k > 0) {
+      timing_.lateness.add(late);
+      diagnostics_.tick(late);
+    }
     const TickSchedule::LateTick action = schedule.onLate(k, late);
     if (action.skip_to > k) {
       ROS_WARN_THROTTLE(5.0, "leg_node: control loop %.1f ms late; skipping %lu ticks", 1e3 * late,
                         static_cast<unsigned long>(action.skip_to - k));
       skipped_ticks_ += action.skip_to - k;
       timing_.skipped += action.skip_to - k;
+      diagnostics_.skipped(action.skip_to - k);
       k = action.skip_to;
       continue;
     }
@@ -269,7 +286,7 @@ void ControlLoop::tick(double t) {
   const auto start = SteadyClock::now();
   engine_->tick(t);
   ++ticks_;
-  logDriverFault();
+  diagnostics_.driver(logDriverFault());
   takeReplies();
 
   std::vector<core::PathSample> samples = engine_->takePathSamples();
@@ -281,6 +298,7 @@ void ControlLoop::tick(double t) {
     pending_.travelled = std::move(unsent_samples_);
     unsent_samples_.clear();
     pending_.odometry = LegSample{engine_->status(), engine_->time()};
+    diagnostics_.odometry();
     if (!driver_->providesJointStates() && tap_->hasReading())
       pending_.joints = tap_->lastReading();
   }
@@ -289,13 +307,19 @@ void ControlLoop::tick(double t) {
   output_->flush();
   updatePrediction(t);
   if (rates_.path.due(t, period_)) pending_.path_time = t;
+  const auto now = SteadyClock::now();
+  if (diagnostics_.due(now)) {
+    const core::LegVariables& status = engine_->status();
+    pending_.diagnostics = diagnostics_.take(now, t, status.command_id, status.queued);
+  }
   handOff();
   output_->flush();
   timing_.duration.add(secondsSince(start));
 }
 
-void ControlLoop::logDriverFault() {
-  if (auto fault = tap_->takeFault()) {
+std::optional<std::string> ControlLoop::logDriverFault() {
+  std::optional<std::string> fault = tap_->takeFault();
+  if (fault) {
     if (!driver_faulted_) {
       ROS_ERROR(
           "leg_node: wheel driver fault (%s): the executing command is ABORTED, the "
@@ -309,6 +333,7 @@ void ControlLoop::logDriverFault() {
     ROS_INFO("leg_node: wheel driver works again");
     driver_faulted_ = false;
   }
+  return fault;
 }
 
 void ControlLoop::updatePrediction(double t) {

@@ -26,6 +26,7 @@
 #include <pluginlib/class_loader.hpp>
 
 #include "driver_tap.h"
+#include "leg_diagnostics.h"
 #include "loop_clock.h"
 #include "loop_timing.h"
 #include "node_options.h"
@@ -107,7 +108,8 @@ class ControlLoop {
   void run();                  // the control thread
   bool waitForTick(double t);  // false when stopping
   void tick(double t);
-  void logDriverFault();
+  // Logs a fault of this tick's read or write (or the driver working again); returns it.
+  std::optional<std::string> logDriverFault();
   void updatePrediction(double t);
   void runTask(const Task& task);
   void takeReplies();  // the engine's replies into pending_
@@ -135,6 +137,7 @@ class ControlLoop {
   double max_prediction_seconds_ = 0.0;
   LoopTiming timing_;  // lateness and duration of every tick
   bool timing_reset_ = false;
+  DiagnosticsWindow diagnostics_;  // /diagnostics, once a second
 
   RequestQueue requests_;  // any thread -> control thread
   std::atomic<bool> running_{false};

@@ -22,7 +22,8 @@ LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
       reply_publisher_(nh.advertise<Reply>("leg/reply", 100000)),
       status_publisher_(nh.advertise<LegStatus>("leg/status", 10)),
       odom_publisher_(nh.advertise<nav_msgs::Odometry>("odom", 50)),
-      path_visualizer_(nh, options.odom_frame, options.path_max_poses) {
+      path_visualizer_(nh, options.odom_frame, options.path_max_poses),
+      diagnostics_(nh, ros::NodeHandle("~"), options.driver) {
   if (publish_joint_states) {
     joint_state_publisher_ = nh.advertise<sensor_msgs::JointState>("joint_states", 50);
   }
@@ -69,6 +70,7 @@ void LegPublishers::publish(TickOutput& output) {
                                    origin_.stamp(output.prediction->time));
   }
   if (output.path_time) path_visualizer_.publish(origin_.stamp(*output.path_time));
+  if (output.diagnostics) diagnostics_.publish(*output.diagnostics);
 }
 
 }  // namespace yamabico_leg

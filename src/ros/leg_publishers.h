@@ -1,7 +1,7 @@
 // LegPublishers: one TickOutput to messages (README, "Topics"): /clock of a driven clock,
-// leg/reply, leg/status, odom, the odom -> base transform, joint_states, and, through its
-// PathVisualizer, leg/path and leg/markers. A slow subscriber holds up this thread only, never
-// the control loop.
+// leg/reply, leg/status, odom, the odom -> base transform, joint_states, through its
+// PathVisualizer leg/path and leg/markers, and through its LegDiagnostics /diagnostics. A slow
+// subscriber holds up this thread only, never the control loop.
 //
 // Classes: LegPublishers. Threads: built (advertising every topic) on the main thread, which
 // also sets the time origin before the publish thread starts; publish() on the publish thread
@@ -14,6 +14,7 @@
 #include <ros/publisher.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "leg_diagnostics.h"
 #include "node_options.h"
 #include "path_visualizer.h"
 #include "tick_output.h"
@@ -44,6 +45,7 @@ class LegPublishers {
   ros::Publisher joint_state_publisher_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   PathVisualizer path_visualizer_;
+  LegDiagnostics diagnostics_;
 };
 
 }  // namespace yamabico_leg

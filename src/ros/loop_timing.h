@@ -26,6 +26,13 @@ class DurationHistogram {
     max_ = std::max(max_, seconds);
   }
 
+  // Empties it without giving its memory back (no allocation on the control thread).
+  void clear() {
+    std::fill(counts_.begin(), counts_.end(), 0);
+    count_ = 0;
+    max_ = 0.0;
+  }
+
   uint64_t count() const { return count_; }
   double max() const { return max_; }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "handoff_queue.h"
+#include "leg_diagnostics.h"
 #include "yamabico_leg/core/leg_engine.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/reply.h"
@@ -41,10 +42,11 @@ struct TickOutput {
   std::optional<core::WheelReading> joints;  // joint_states, with the odometry
   std::optional<PredictedPath> prediction;   // a new predicted path, for leg/markers
   std::optional<double> path_time;           // engine time: publish leg/path and leg/markers
+  std::optional<DiagnosticsSnapshot> diagnostics;  // /diagnostics (once a second)
 
   bool empty() const {
     return !clock && replies.empty() && !status && travelled.empty() && !odometry && !joints &&
-           !prediction && !path_time;
+           !prediction && !path_time && !diagnostics;
   }
 };
 

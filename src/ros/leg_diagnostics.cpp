@@ -1,0 +1,180 @@
+#include "leg_diagnostics.h"
+
+#include <cstdio>
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+
+namespace yamabico_leg {
+namespace {
+
+// The names of the statuses, in diagnose()'s order (config/diagnostics.yaml groups them).
+constexpr const char* kNames[] = {"control loop", "wheel driver", "command queue", "safety",
+                                  "odometry"};
+constexpr double kQueueWarnFraction = 0.9;
+
+std::string format(const char* pattern, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), pattern, value);
+  return text;
+}
+
+std::string number(double value) { return format("%.6g", value); }
+std::string count(uint64_t value) { return std::to_string(value); }
+
+DiagnosticItem controlLoop(const DiagnosticsSnapshot& s) {
+  DiagnosticItem item{kNames[0], DiagnosticItem::Level::kOk, "", {}};
+  const double rate =
+      s.engine_seconds > 0.0 ? static_cast<double>(s.ticks) / s.engine_seconds : 0.0;
+  item.values = {{"achieved rate (Hz)", number(rate)},
+                 {"control rate (Hz)", number(s.control_rate)},
+                 {"ticks", count(s.ticks)},
+                 {"skipped ticks", count(s.skipped)},
+                 {"ticks more than a period late", count(s.late_ticks)},
+                 {"tick lateness p99 (ms)", number(1e3 * s.lateness_p99)},
+                 {"window (s, wall)", number(s.wall_seconds)}};
+  if (s.skipped > 0 || s.late_ticks > 0) {
+    item.level = DiagnosticItem::Level::kWarn;
+    item.message = count(s.skipped) + " ticks skipped, " + count(s.late_ticks) +
+                   " more than a period late in the last " + format("%.1f s", s.wall_seconds);
+  } else {
+    item.message = "on time at " + format("%.4g Hz", rate);
+  }
+  return item;
+}
+
+DiagnosticItem wheelDriver(const DiagnosticsSnapshot& s) {
+  DiagnosticItem item{kNames[1], DiagnosticItem::Level::kOk, "", {}};
+  item.values = {{"driver", s.driver},
+                 {"faulty ticks in the window", count(s.driver_faults)},
+                 {"last fault", s.last_driver_fault.empty() ? "none" : s.last_driver_fault}};
+  if (s.driver_fault) {
+    item.level = DiagnosticItem::Level::kError;
+    item.message = "faulty: " + *s.driver_fault;
+  } else if (s.driver_faults > 0) {
+    item.level = DiagnosticItem::Level::kError;
+    item.message = "was faulty " + count(s.driver_faults) + " ticks in the last " +
+                   format("%.1f s", s.wall_seconds) + ": " + s.last_driver_fault;
+  } else {
+    item.message = "ok";
+  }
+  return item;
+}
+
+DiagnosticItem commandQueue(const DiagnosticsSnapshot& s) {
+  DiagnosticItem item{kNames[2], DiagnosticItem::Level::kOk, "", {}};
+  const uint64_t held = static_cast<uint64_t>(s.queued) + (s.executing_id != 0 ? 1 : 0);
+  item.values = {{"executing command id", count(s.executing_id)},
+                 {"queued", count(s.queued)},
+                 {"capacity", count(s.capacity)}};
+  const std::string fill = count(held) + " of " + count(s.capacity) + " places taken";
+  if (s.capacity > 0 &&
+      static_cast<double>(held) >= kQueueWarnFraction * static_cast<double>(s.capacity)) {
+    item.level = DiagnosticItem::Level::kWarn;
+    item.message = "nearly full: " + fill;
+  } else if (s.executing_id != 0) {
+    item.message = "executing " + count(s.executing_id) + ", " + fill;
+  } else {
+    item.message = "idle, " + fill;
+  }
+  return item;
+}
+
+DiagnosticItem safety(const DiagnosticsSnapshot& s) {
+  DiagnosticItem item{kNames[3], DiagnosticItem::Level::kOk, "", {}};
+  item.values = {{"mode", s.mode},
+                 {"emergency stop", s.emergency_stop ? "engaged" : "released"},
+                 {"brain timeout", s.brain_timed_out ? "stopped the leg" : "no"}};
+  if (s.emergency_stop) {
+    item.level = DiagnosticItem::Level::kWarn;
+    item.message = "emergency stop engaged: motion commands are rejected";
+  } else if (s.brain_timed_out) {
+    item.level = DiagnosticItem::Level::kWarn;
+    item.message = "the brain timed out: the leg was stopped";
+  } else {
+    item.message = "ok";
+  }
+  return item;
+}
+
+DiagnosticItem odometry(const DiagnosticsSnapshot& s) {
+  DiagnosticItem item{kNames[4], DiagnosticItem::Level::kOk, "", {}};
+  const double rate =
+      s.engine_seconds > 0.0 ? static_cast<double>(s.odom_samples) / s.engine_seconds : 0.0;
+  item.values = {{"frames", s.odom_frame + " -> " + s.base_frame},
+                 {"achieved rate (Hz)", number(rate)},
+                 {"odom rate (Hz)", number(s.odom_rate)}};
+  item.message = s.odom_frame + " -> " + s.base_frame + " at " + format("%.4g Hz", rate);
+  return item;
+}
+
+}  // namespace
+
+void DiagnosticsWindow::start(Clock::time_point now, double engine_time) {
+  wall_start_ = now;
+  engine_start_ = engine_time;
+}
+
+void DiagnosticsWindow::driver(const std::optional<std::string>& fault) {
+  fault_ = fault;
+  if (fault) {
+    ++faults_;
+    last_fault_ = *fault;
+  }
+}
+
+bool DiagnosticsWindow::due(Clock::time_point now) const {
+  return std::chrono::duration<double>(now - wall_start_).count() >= kWallPeriod;
+}
+
+DiagnosticsSnapshot DiagnosticsWindow::take(Clock::time_point now, double engine_time,
+                                            uint32_t executing_id, uint32_t queued) {
+  DiagnosticsSnapshot s = base_;
+  s.wall_seconds = std::chrono::duration<double>(now - wall_start_).count();
+  s.engine_seconds = engine_time - engine_start_;
+  s.ticks = ticks_;
+  s.skipped = skipped_;
+  s.late_ticks = lateness_.countAbove(period_);
+  s.lateness_p99 = lateness_.quantile(0.99);
+  s.driver_fault = fault_;
+  s.driver_faults = faults_;
+  s.last_driver_fault = last_fault_;
+  s.executing_id = executing_id;
+  s.queued = queued;
+  s.odom_samples = odom_samples_;
+  ticks_ = skipped_ = odom_samples_ = faults_ = 0;
+  lateness_.clear();
+  start(now, engine_time);
+  return s;
+}
+
+std::vector<DiagnosticItem> diagnose(const DiagnosticsSnapshot& snapshot) {
+  return {controlLoop(snapshot), wheelDriver(snapshot), commandQueue(snapshot), safety(snapshot),
+          odometry(snapshot)};
+}
+
+LegDiagnostics::LegDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+                               const std::string& driver)
+    : updater_(std::make_unique<diagnostic_updater::Updater>(nh, private_nh)) {
+  updater_->setHardwareID(driver + " " + nh.getNamespace());
+  for (std::size_t i = 0; i < sizeof(kNames) / sizeof(kNames[0]); ++i) {
+    updater_->add(kNames[i], [this, i](diagnostic_updater::DiagnosticStatusWrapper& status) {
+      if (i >= items_.size()) {
+        status.summary(diagnostic_msgs::DiagnosticStatus::STALE, "no data yet");
+        return;
+      }
+      const DiagnosticItem& item = items_[i];
+      status.summary(static_cast<uint8_t>(item.level), item.message);
+      for (const auto& [key, value] : item.values) status.add(key, value);
+    });
+  }
+}
+
+LegDiagnostics::~LegDiagnostics() = default;
+
+void LegDiagnostics::publish(const DiagnosticsSnapshot& snapshot) {
+  items_ = diagnose(snapshot);
+  updater_->force_update();
+}
+
+}  // namespace yamabico_leg
