@@ -273,6 +273,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(ros master_restart master_restart.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_master_restart.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/master_restart.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_cmd ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
     DEPENDENCIES leg_node leg_cmd yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
+  # Shutdown and sizes (doc/contract.md 8): scripts with their own master, leg_node as a child
+  # (signals sent to it, its VmRSS read), every wait bounded.
+  yamabico_require_test_files(test/ros/node_harness.py test/ros/test_shutdown.py
+                              test/ros/test_sizes.py)
+  foreach(name shutdown sizes)
+    catkin_run_tests_target(ros ${name} ${name}.xml
+      COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_${name}.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${name}.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
+      DEPENDENCIES leg_node yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
+  endforeach()
   yamabico_require_test_files(test/tools/leg_teleop.test)
   add_rostest(test/tools/leg_teleop.test DEPENDENCIES leg_teleop)
 

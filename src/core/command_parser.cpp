@@ -20,12 +20,13 @@
 #include <locale>
 #include <sstream>
 
+#include "yamabico_leg/core/reply.h"
+
 namespace yamabico_leg {
 namespace core {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr std::size_t kMaxShownBytes = 40;  // offending text longer than this is cut, "..." added
 
 const char kEndOfText[] = "end of text";
 const char kEndOfLine[] = "end of line";
@@ -68,24 +69,9 @@ std::string lower(std::string_view text) {
   return result;
 }
 
-// Printable ASCII as is, any other byte as \xNN; long text cut.
-std::string shown(std::string_view raw) {
-  static const char kHex[] = "0123456789abcdef";
-  std::string result;
-  const std::size_t n = std::min(raw.size(), kMaxShownBytes);
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned char c = static_cast<unsigned char>(raw[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      result += static_cast<char>(c);
-    } else {
-      result += "\\x";
-      result += kHex[c >> 4];
-      result += kHex[c & 0xf];
-    }
-  }
-  if (raw.size() > n) result += "...";
-  return result;
-}
+// Offending text as an error shows it (doc/contract.md 8 "Sizes"): printable ASCII as is, any
+// other byte as \xNN, cut at kMaxShownNameChars bytes with "..." and the full length.
+std::string shown(std::string_view raw) { return shownText(raw, kMaxShownNameChars); }
 
 std::vector<Token> tokenize(std::string_view text) {
   std::vector<Token> tokens;

@@ -1,7 +1,39 @@
 #include "yamabico_leg/core/reply.h"
 
+#include <algorithm>
+
 namespace yamabico_leg {
 namespace core {
+
+std::string shownText(std::string_view raw, std::size_t max_bytes) {
+  static const char kHex[] = "0123456789abcdef";
+  const std::size_t n = std::min(raw.size(), max_bytes);
+  std::string result;
+  result.reserve(n + kMaxShownMarkerBytes);
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(raw[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      result += static_cast<char>(c);
+    } else {
+      result += "\\x";
+      result += kHex[c >> 4];
+      result += kHex[c & 0xf];
+    }
+  }
+  if (raw.size() > n) result += "... (" + std::to_string(raw.size()) + " bytes)";
+  return result;
+}
+
+std::string shownName(std::string_view name) { return shownText(name, kMaxShownNameChars); }
+
+std::string boundedDetail(std::string detail) {
+  if (detail.size() <= kMaxReplyDetailBytes) return detail;
+  // Our own text (numbers, words, names already cut): cut as is, with the marker.
+  const std::size_t size = detail.size();
+  detail.resize(kMaxReplyDetailBytes);
+  detail.shrink_to_fit();
+  return detail + "... (" + std::to_string(size) + " bytes)";
+}
 
 const char* replyKindName(Reply::Kind kind) {
   switch (kind) {
@@ -35,8 +67,8 @@ Reply makeReply(Reply::Kind kind, double time, const LegVariables& status, uint3
   Reply r;
   r.kind = kind;
   r.command_id = command_id;
-  r.tag = std::move(tag);
-  r.detail = std::move(detail);
+  if (tag.size() <= kMaxTagBytes) r.tag = std::move(tag);
+  r.detail = boundedDetail(std::move(detail));
   r.time = time;
   r.status = status;
   return r;

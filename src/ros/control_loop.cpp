@@ -151,13 +151,15 @@ bool ControlLoop::stop() {
   return busy;
 }
 
-void ControlLoop::logSummary(std::size_t publish_queue_depth) {
+void ControlLoop::logSummary(std::size_t publish_queue_depth, std::size_t publish_queue_bytes,
+                             std::size_t publish_queue_coalesced) {
   ROS_INFO(
       "leg_node: %lu ticks, %lu skipped in all; since %s: %s; longest prediction %.3f ms; "
-      "publish queue depth max %zu",
+      "publish queue depth max %zu (%.1f kB), %zu outputs coalesced",
       static_cast<unsigned long>(ticks_), static_cast<unsigned long>(skipped_ticks_),
       timing_reset_ ? "the last ~loop_statistics call" : "the start",
-      timing_.summary(period_).c_str(), 1e3 * max_prediction_seconds_, publish_queue_depth);
+      timing_.summary(period_).c_str(), 1e3 * max_prediction_seconds_, publish_queue_depth,
+      static_cast<double>(publish_queue_bytes) / 1e3, publish_queue_coalesced);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -199,12 +201,9 @@ core::ExecuteResult ControlLoop::OnLoop::execute(const core::ControlCommand& com
 }
 
 void ControlLoop::OnLoop::reject(const std::string& tag, const std::string& detail) {
-  core::Reply reply;
-  reply.kind = core::Reply::Kind::kError;
-  reply.tag = tag;
-  reply.detail = detail;
-  reply.time = loop_.engine_->time();
-  reply.status = loop_.engine_->status();
+  // makeReply bounds the tag and the detail as for every reply (doc/contract.md 8 "Sizes").
+  core::Reply reply = core::makeReply(core::Reply::Kind::kError, loop_.engine_->time(),
+                                      loop_.engine_->status(), 0, tag, detail);
   loop_.takeReplies();  // whatever the engine said before it comes first
   loop_.pending_.replies.push_back(std::move(reply));
 }

@@ -93,8 +93,10 @@ class ControlLoop {
   // down") so that every command gets its final reply, handed to the output. True when it
   // aborted something.
   bool stop();
-  // Main thread, after stop(): the ticks, skips and timing since the start in one log line.
-  void logSummary(std::size_t publish_queue_depth);
+  // Main thread, after stop(): the ticks, skips and timing since the start in one log line, with
+  // the publish queue's most items and bytes waiting and the outputs it coalesced.
+  void logSummary(std::size_t publish_queue_depth, std::size_t publish_queue_bytes,
+                  std::size_t publish_queue_coalesced);
 
   // Any thread but the control thread. `task` runs on the control thread between ticks; the
   // replies it causes are published after it.

@@ -9,6 +9,11 @@
 //
 // The producer pushes the items of a tick, then flushes: the consumer is woken once per tick at
 // most, not once per item (wake-ups are most of the node's CPU).
+//
+// Bytes (doc/contract.md 8 "Sizes"): with setByteBudget(), an item pushed while the items waiting
+// hold more than the budget is absorbed into the last waiting one (the Item decides what it
+// keeps: leg_node's TickOutput keeps every reply and the newest status), so that a consumer that
+// falls behind does not grow the queue by one item a tick.
 #pragma once
 
 #include <pthread.h>
@@ -56,11 +61,37 @@ class HandoffQueue {
     if (thread_.joinable()) thread_.join();
   }
 
+  using Bytes = std::function<std::size_t(const Item&)>;
+  using Absorb = std::function<void(Item& older, Item&& newer)>;
+  // Before start(): `bytes` measures an item, `absorb` merges a newer item into an older one;
+  // items pushed while more than `budget` bytes wait are absorbed into the last waiting one.
+  void setByteBudget(std::size_t budget, Bytes bytes, Absorb absorb) EXCLUDES(mutex_) {
+    MutexLock lock(mutex_);
+    budget_ = budget;
+    bytes_ = std::move(bytes);
+    absorb_ = std::move(absorb);
+  }
+
   // Queues an item; the consumer gets it after the next flush() (or earlier, if it is awake).
   void push(Item item) EXCLUDES(mutex_) {
     {
       MutexLock lock(mutex_);
-      items_.push_back(std::move(item));
+      if (bytes_) {
+        const std::size_t size = bytes_(item);
+        if (waiting_bytes_ > budget_ && !items_.empty()) {
+          Item& last = items_.back();
+          waiting_bytes_ -= bytes_(last);
+          absorb_(last, std::move(item));
+          waiting_bytes_ += bytes_(last);
+          ++absorbed_;
+        } else {
+          items_.push_back(std::move(item));
+          waiting_bytes_ += size;
+        }
+        max_bytes_ = std::max(max_bytes_, waiting_bytes_);
+      } else {
+        items_.push_back(std::move(item));
+      }
       max_depth_ = std::max(max_depth_, items_.size() + running_);
     }
     unflushed_ = true;
@@ -87,6 +118,16 @@ class HandoffQueue {
     MutexLock lock(mutex_);
     return max_depth_;
   }
+  // With a byte budget: the most bytes that were waiting at once, and how many items were
+  // absorbed into an older one.
+  std::size_t maxBytes() EXCLUDES(mutex_) {
+    MutexLock lock(mutex_);
+    return max_bytes_;
+  }
+  std::size_t absorbed() EXCLUDES(mutex_) {
+    MutexLock lock(mutex_);
+    return absorbed_;
+  }
 
  private:
   void run(const Consumer& consume) EXCLUDES(mutex_) {
@@ -97,6 +138,7 @@ class HandoffQueue {
       std::deque<Item> items;
       items.swap(items_);
       running_ = items.size();
+      waiting_bytes_ = 0;
       lock.unlock();
       for (Item& item : items) consume(item);
       lock.lock();
@@ -112,6 +154,12 @@ class HandoffQueue {
   std::size_t running_ GUARDED_BY(mutex_) = 0;  // taken by the consumer and not finished yet
   bool stopping_ GUARDED_BY(mutex_) = false;
   std::size_t max_depth_ GUARDED_BY(mutex_) = 0;
+  std::size_t budget_ GUARDED_BY(mutex_) = 0;
+  Bytes bytes_ GUARDED_BY(mutex_);
+  Absorb absorb_ GUARDED_BY(mutex_);
+  std::size_t waiting_bytes_ GUARDED_BY(mutex_) = 0;
+  std::size_t max_bytes_ GUARDED_BY(mutex_) = 0;
+  std::size_t absorbed_ GUARDED_BY(mutex_) = 0;
   bool unflushed_ = false;  // producer thread only: pushed since the last flush()
   std::thread thread_;
 };

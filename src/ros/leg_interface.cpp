@@ -8,6 +8,8 @@
 #include <boost/function.hpp>
 
 #include "message_conversions.h"
+#include "yamabico_leg/core/command_parser.h"
+#include "yamabico_leg/core/reply.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Get.h"
 #include "yamabico_leg/ResetInterval.h"
@@ -40,7 +42,8 @@ void fillSuccessAndMessage(const core::ExecuteResult& result, Response* response
 Query parseGet(const Get::Request& request, std::string* error) {
   const auto variable = core::variableFromName(request.variable);
   if (!variable) {
-    *error = "unknown variable '" + request.variable + "'; expected one of " + kVariableNameList;
+    *error = "unknown variable '" + core::shownName(request.variable) + "'; expected one of " +
+             kVariableNameList;
     return {};
   }
   core::ControlCommand command = controlCommand(core::ControlCommand::Kind::kGet);
@@ -61,7 +64,7 @@ void fillGet(const core::ExecuteResult& result, Get::Response* response) {
 Query parseUpdate(const Update::Request& request, std::string* error) {
   const auto variable = core::variableFromName(request.variable);
   if (!variable || !core::isUpdatable(*variable)) {
-    *error = "update: '" + request.variable +
+    *error = "update: '" + core::shownName(request.variable) +
              "' is not an updatable variable; expected one of XX YY DD SS";
     return {};
   }
@@ -77,12 +80,30 @@ std::optional<core::ControlCommand> intervalCommand(core::ControlCommand::Kind k
                                                     std::string* error) {
   const auto interval = core::intervalFromName(name);
   if (!interval) {
-    *error = std::string(verb) + ": unknown interval '" + name + "'; expected SSI or DDI";
+    *error = std::string(verb) + ": unknown interval '" + core::shownName(name) +
+             "'; expected SSI or DDI";
     return std::nullopt;
   }
   core::ControlCommand command = controlCommand(kind);
   command.interval = *interval;
   return command;
+}
+
+// Sizes (doc/contract.md 8 "Sizes"), checked here on the spinner thread before anything is
+// copied to the control thread: the message of a text longer than the language allows (the
+// parser's own message; it reads only the first kMaxCommandTextBytes, to name the line), or
+// nothing.
+std::optional<std::string> oversizedText(const std::string& text) {
+  if (text.size() <= core::kMaxCommandTextBytes) return std::nullopt;
+  return core::parseCommandSequence(text).error->message();
+}
+
+// The message of a leg/command whose tag is longer than kMaxTagBytes, or nothing.
+std::optional<std::string> oversizedTag(const MotionCommand& msg) {
+  if (msg.tag.size() <= core::kMaxTagBytes) return std::nullopt;
+  return "leg/command: tag must be at most " + std::to_string(core::kMaxTagBytes) +
+         " bytes, got " + std::to_string(msg.tag.size()) + " (tag '" + core::shownName(msg.tag) +
+         "'); the command is rejected";
 }
 
 }  // namespace
@@ -120,6 +141,15 @@ LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Con
   serve<Execute::Request, Execute::Response>(
       nh, "leg/execute",
       [](const Execute::Request& request, std::string*) -> Query {
+        if (auto message = oversizedText(request.text)) {
+          // Rejected as the engine rejects a text: the message in the response and an ERROR.
+          return [message = *message](ControlLoop::OnLoop& loop) {
+            loop.reject({}, message);
+            core::ExecuteResult result;
+            result.message = message;
+            return result;
+          };
+        }
         return [text = request.text](ControlLoop::OnLoop& loop) {
           return loop.execute(std::string_view(text));
         };
@@ -179,6 +209,13 @@ void LegInterface::shutdown() {
 }
 
 void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
+  if (auto message = oversizedTag(*msg)) {
+    ROS_WARN("%s", message->c_str());
+    loop_->post([message = std::move(*message)](ControlLoop::OnLoop& loop) {
+      loop.reject({}, message);  // the tag is not echoed: its size is the error
+    });
+    return;
+  }
   core::MotionCommand command;
   std::string error;
   if (!fromRos(*msg, &command, &error)) {
@@ -195,6 +232,13 @@ void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
 }
 
 void LegInterface::onCommandText(const std_msgs::String::ConstPtr& msg) {
+  if (auto message = oversizedText(msg->data)) {
+    ROS_WARN("leg/command_text rejected: %s", message->c_str());
+    loop_->post([message = std::move(*message)](ControlLoop::OnLoop& loop) {
+      loop.reject({}, message);
+    });
+    return;
+  }
   loop_->post([msg](ControlLoop::OnLoop& loop) {
     const core::ExecuteResult result = loop.execute(std::string_view(msg->data));
     if (!result.success) ROS_WARN("leg/command_text rejected: %s", result.message.c_str());

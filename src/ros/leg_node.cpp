@@ -19,6 +19,7 @@ bool LegNode::start(std::string* error) {
   // Engine time 0 is now (loading the plugin took a while); the publish thread first, as it
   // receives what the control thread hands off from its first tick.
   publishers_->setTimeOrigin(control_loop_->restartClock());
+  publish_queue_.setByteBudget(kTickOutputQueueBudget, tickOutputBytes, absorbTickOutput);
   publish_queue_.start([this](TickOutput& output) { publishers_->publish(output); }, "leg_publish");
   control_loop_->start(&publish_queue_);
   master_watch_.start();  // everything is advertised now
@@ -35,7 +36,8 @@ void LegNode::stop() {
   publish_queue_.stop();
   // Let roscpp's transport threads deliver those last replies.
   if (aborted && ros::ok()) ros::WallDuration(0.2).sleep();
-  control_loop_->logSummary(publish_queue_.maxDepth());
+  control_loop_->logSummary(publish_queue_.maxDepth(), publish_queue_.maxBytes(),
+                            publish_queue_.absorbed());
 }
 
 }  // namespace yamabico_leg

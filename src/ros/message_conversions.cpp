@@ -109,7 +109,7 @@ bool fromRos(const TerminatingCondition& msg, core::TerminatingCondition* out, s
       condition.kind = core::TerminatingCondition::Kind::kVariable;
       const auto variable = core::variableFromName(msg.variable);
       if (!variable) {
-        *error = "unknown variable '" + msg.variable +
+        *error = "unknown variable '" + core::shownName(msg.variable) +
                  "' in a VARIABLE condition; expected one of " + kVariableNameList;
         return false;
       }

@@ -7,7 +7,9 @@
 // consumed by LegPublishers on the publish thread), RateGate and PublishRates (control thread).
 #pragma once
 
+#include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "handoff_queue.h"
@@ -47,6 +49,49 @@ struct TickOutput {
            !prediction && !path_time;
   }
 };
+
+// Bytes one reply holds: the struct and its strings (tag <= kMaxTagBytes, detail <=
+// kMaxReplyDetailBytes + marker, variable "SSI"), plus the conditions of the command an ACCEPTED
+// carries (core only, not published).
+inline std::size_t replyBytes(const core::Reply& reply) {
+  std::size_t bytes = sizeof(core::Reply) + reply.tag.capacity() + reply.detail.capacity() +
+                      reply.variable.capacity();
+  if (reply.command) {
+    bytes += reply.command->tag.capacity() +
+             reply.command->until.capacity() * sizeof(core::TerminatingCondition);
+  }
+  return bytes;
+}
+
+// Bytes a TickOutput holds, for the byte budget of the TickOutputQueue (no per-byte work: sizes).
+inline std::size_t tickOutputBytes(const TickOutput& output) {
+  std::size_t bytes = sizeof(TickOutput) + output.replies.capacity() * sizeof(core::Reply) +
+                      output.travelled.capacity() * sizeof(core::PathSample);
+  for (const core::Reply& reply : output.replies) bytes += replyBytes(reply) - sizeof(core::Reply);
+  if (output.prediction) bytes += output.prediction->samples.capacity() * sizeof(core::PathSample);
+  return bytes;
+}
+
+// `newer` (handed off after `older`) into `older`, when the publish thread is behind by more than
+// the byte budget: every reply is kept, in order (doc/contract.md 5: never dropped), and so is
+// every sample of the travelled path; of the status, the odometry, the joints, the prediction,
+// the path time and the clock only the newest is kept (the samples in between are coalesced).
+inline void absorbTickOutput(TickOutput& older, TickOutput&& newer) {
+  older.replies.insert(older.replies.end(), std::make_move_iterator(newer.replies.begin()),
+                       std::make_move_iterator(newer.replies.end()));
+  older.travelled.insert(older.travelled.end(), newer.travelled.begin(), newer.travelled.end());
+  if (newer.clock) older.clock = newer.clock;
+  if (newer.status) older.status = std::move(newer.status);
+  if (newer.odometry) older.odometry = std::move(newer.odometry);
+  if (newer.joints) older.joints = std::move(newer.joints);
+  if (newer.prediction) older.prediction = std::move(newer.prediction);
+  if (newer.path_time) older.path_time = newer.path_time;
+}
+
+// The byte budget of the TickOutputQueue: about 1000 ticks of ordinary output (a tick holds about
+// 1.5 KB: the status, the odometry and a reply or two), far more than a publish thread that keeps
+// up ever has waiting.
+constexpr std::size_t kTickOutputQueueBudget = 4u << 20;
 
 using TickOutputQueue = HandoffQueue<TickOutput>;
 

@@ -1,15 +1,36 @@
 // Replies of the leg to the brain (paper section 2: termination, a value, an interval signal).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 
 namespace yamabico_leg {
 namespace core {
+
+// Sizes (doc/contract.md 8 "Sizes"): what a reply may carry, so that a reply, and every queue of
+// replies, is bounded in bytes as well as in messages. A tag is at most kMaxTagBytes
+// (motion_command.h); a name from the sender (a variable, an interval, a word of the text) is
+// echoed cut to kMaxShownNameChars; a detail is at most kMaxReplyDetailBytes plus the marker of
+// shownText() (the ACCEPTED detail of a command with thousands of conditions is cut).
+constexpr std::size_t kMaxShownNameChars = 64;
+constexpr std::size_t kMaxReplyDetailBytes = 1024;
+// The longest marker shownText() appends: "... (18446744073709551615 bytes)".
+constexpr std::size_t kMaxShownMarkerBytes = 33;
+
+// Text from the sender as it may be echoed: printable ASCII as is, any other byte as \xNN; longer
+// than `max_bytes`: its first `max_bytes` bytes, "..." and its full length ("... (1048576
+// bytes)"). Reads at most `max_bytes` bytes of `raw` (no per-byte work on a huge one).
+std::string shownText(std::string_view raw, std::size_t max_bytes);
+// shownText(name, kMaxShownNameChars): a name in an error message or a log line.
+std::string shownName(std::string_view name);
+// `detail` as a reply carries it: at most kMaxReplyDetailBytes, else cut with the marker.
+std::string boundedDetail(std::string detail);
 
 struct Reply {
   // Same numbering as yamabico_leg/Reply.msg.
@@ -46,7 +67,9 @@ const char* replyKindName(Reply::Kind kind);  // "ACCEPTED", ...
 // TERMINATED, CANCELLED and ABORTED: the last reply about a motion command (README, replies).
 bool isFinal(Reply::Kind kind);
 
-// The one place a Reply is built: every reply carries its kind, instant and the status then.
+// The one place a Reply is built: every reply carries its kind, instant and the status then. A
+// tag longer than kMaxTagBytes is not echoed (the reply's tag is empty; the ERROR that rejects
+// it says its size), and the detail is boundedDetail().
 Reply makeReply(Reply::Kind kind, double time, const LegVariables& status, uint32_t command_id = 0,
                 std::string tag = {}, std::string detail = {});
 // VALUE of get / update ("SS"), of set / reset ("SSI").
