@@ -8,13 +8,13 @@
 #include <boost/function.hpp>
 
 #include "message_conversions.h"
-#include "yamabico_leg/core/command_parser.h"
-#include "yamabico_leg/core/reply.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Get.h"
 #include "yamabico_leg/ResetInterval.h"
 #include "yamabico_leg/SetInterval.h"
 #include "yamabico_leg/Update.h"
+#include "yamabico_leg/core/command_parser.h"
+#include "yamabico_leg/core/reply.h"
 
 namespace yamabico_leg {
 namespace {
@@ -101,8 +101,8 @@ std::optional<std::string> oversizedText(const std::string& text) {
 // The message of a leg/command whose tag is longer than kMaxTagBytes, or nothing.
 std::optional<std::string> oversizedTag(const MotionCommand& msg) {
   if (msg.tag.size() <= core::kMaxTagBytes) return std::nullopt;
-  return "leg/command: tag must be at most " + std::to_string(core::kMaxTagBytes) +
-         " bytes, got " + std::to_string(msg.tag.size()) + " (tag '" + core::shownName(msg.tag) +
+  return "leg/command: tag must be at most " + std::to_string(core::kMaxTagBytes) + " bytes, got " +
+         std::to_string(msg.tag.size()) + " (tag '" + core::shownName(msg.tag) +
          "'); the command is rejected";
 }
 
@@ -234,9 +234,8 @@ void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
 void LegInterface::onCommandText(const std_msgs::String::ConstPtr& msg) {
   if (auto message = oversizedText(msg->data)) {
     ROS_WARN("leg/command_text rejected: %s", message->c_str());
-    loop_->post([message = std::move(*message)](ControlLoop::OnLoop& loop) {
-      loop.reject({}, message);
-    });
+    loop_->post(
+        [message = std::move(*message)](ControlLoop::OnLoop& loop) { loop.reject({}, message); });
     return;
   }
   loop_->post([msg](ControlLoop::OnLoop& loop) {

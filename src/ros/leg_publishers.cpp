@@ -1,9 +1,6 @@
 #include "leg_publishers.h"
 
-#include <malloc.h>
 #include <utility>
-
-#include <ros/console.h>
 
 #include <nav_msgs/Odometry.h>
 #include <rosgraph_msgs/Clock.h>
@@ -14,20 +11,6 @@
 #include "yamabico_leg/Reply.h"
 
 namespace yamabico_leg {
-
-void FreedMemoryTrimmer::maybeTrim() {
-#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
-  const auto now = std::chrono::steady_clock::now();
-  if (now < next_check_) return;
-  next_check_ = now + std::chrono::seconds(1);
-  const struct mallinfo2 info = mallinfo2();
-  if (info.fordblks < kThreshold) return;
-  malloc_trim(0);
-  ++trims_;
-  ROS_DEBUG("leg_node: returned the %.1f MB freed in the heap to the system",
-            static_cast<double>(info.fordblks) / 1e6);
-#endif
-}
 
 LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
                              bool publish_joint_states, const ros::Publisher& clock_publisher)
@@ -86,7 +69,6 @@ void LegPublishers::publish(TickOutput& output) {
                                    origin_.stamp(output.prediction->time));
   }
   if (output.path_time) path_visualizer_.publish(origin_.stamp(*output.path_time));
-  trimmer_.maybeTrim();
 }
 
 }  // namespace yamabico_leg

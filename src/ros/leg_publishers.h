@@ -8,8 +8,6 @@
 // (`leg_publish`, the consumer of the TickOutputQueue) only.
 #pragma once
 
-#include <chrono>
-#include <cstddef>
 #include <memory>
 
 #include <ros/node_handle.h>
@@ -22,23 +20,6 @@
 #include "time_origin.h"
 
 namespace yamabico_leg {
-
-// Freed heap memory back to the system after a burst (doc/contract.md 8 "Sizes": memory returns to
-// its base). glibc keeps what the node freed (a burst of large messages deserialized by roscpp, a
-// slow subscriber's queue emptied) in its arenas; at most once a second of wall time, when more
-// than kThreshold bytes lie free there, malloc_trim(0) hands them back. On the publish thread:
-// never on the control thread.
-class FreedMemoryTrimmer {
- public:
-  static constexpr std::size_t kThreshold = 8u << 20;
-  // Publish thread, after each output.
-  void maybeTrim();
-  std::size_t trims() const { return trims_; }
-
- private:
-  std::chrono::steady_clock::time_point next_check_{};
-  std::size_t trims_ = 0;
-};
 
 class LegPublishers {
  public:
@@ -63,7 +44,6 @@ class LegPublishers {
   ros::Publisher joint_state_publisher_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   PathVisualizer path_visualizer_;
-  FreedMemoryTrimmer trimmer_;
 };
 
 }  // namespace yamabico_leg

@@ -195,7 +195,8 @@ TEST_F(HostileInputTest, LargestAcceptedCoordinateKeepsConditionsExact) {
 }
 
 // Reproducer: a 1 MB tag was copied into every reply about its command (and stalled the node's
-// control loop). At most 256 bytes are accepted; the reply echoes the tag whole.
+// control loop). At most 256 bytes are accepted; the reply echoes the tag whole. The ERROR of a
+// longer one does not echo it (doc/contract.md 8 "Sizes"): its tag is empty, its detail the size.
 TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
   MotionCommand c;
   c.speed = 0.1;
@@ -204,8 +205,14 @@ TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
   collect();
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("256"), std::string::npos) << r.message;
+  ASSERT_EQ(count(Kind::kError), 1);
+  EXPECT_EQ(replies_.back().tag, "");
+  EXPECT_EQ(replies_.back().detail, "tag must be at most 256 bytes, got 257");
   c.tag = std::string(1 << 20, 'x');
   EXPECT_FALSE(engine_->execute(c).success);
+  collect();
+  EXPECT_EQ(replies_.back().tag, "");
+  EXPECT_EQ(replies_.back().detail, "tag must be at most 256 bytes, got 1048576");
   c.tag = std::string(256, 'y');
   r = engine_->execute(c);
   collect();
@@ -264,6 +271,46 @@ TEST_F(HostileInputTest, AnAbsoluteAndStopTargetBehindTheMotionAbortsAtTheStart)
   EXPECT_EQ(find(Kind::kStarted, r.ids[1]), nullptr);
   // Aborted at its start from rest: it never moved.
   EXPECT_NEAR(engine_->status().ss, 5.0, 1e-12);
+}
+
+// Sizes (doc/contract.md 8): a name from the sender is echoed cut to 64 characters, with "..."
+// and its full length; other bytes as \\xNN; a detail at most 1024 bytes plus the marker.
+TEST(SizeBounds, ShownNameCutAt64CharactersWithItsLength) {
+  EXPECT_EQ(shownName("SSO"), "SSO");
+  EXPECT_EQ(shownName(std::string(64, 'a')), std::string(64, 'a'));
+  EXPECT_EQ(shownName(std::string(65, 'a')), std::string(64, 'a') + "... (65 bytes)");
+  EXPECT_EQ(shownName(std::string(1 << 20, 'b')), std::string(64, 'b') + "... (1048576 bytes)");
+  EXPECT_EQ(shownName(std::string("a\nb\xff", 4)), "a\\x0ab\\xff");
+  EXPECT_EQ(boundedDetail(std::string(1024, 'd')), std::string(1024, 'd'));
+  EXPECT_EQ(boundedDetail(std::string(5000, 'd')), std::string(1024, 'd') + "... (5000 bytes)");
+  const Reply r = makeReply(Kind::kError, 0.0, LegVariables(), 0, std::string(257, 't'),
+                            std::string(3000, 'e'));
+  EXPECT_EQ(r.tag, "");
+  EXPECT_EQ(r.detail, std::string(1024, 'e') + "... (3000 bytes)");
+  EXPECT_EQ(makeReply(Kind::kError, 0.0, LegVariables(), 0, std::string(256, 't')).tag,
+            std::string(256, 't'));
+}
+
+// A parser error shows the offending word cut at 64 bytes with its length (a 60000-byte name in
+// `get (...)`, within the 64 KiB of a text).
+TEST_F(HostileInputTest, AHugeNameInATextIsEchoedCut) {
+  const ExecuteResult r = exec("get (" + std::string(60000, 'X') + ")");
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.message, "1:6: unknown variable: got '" + std::string(64, 'X') +
+                           "... (60000 bytes)', expected a variable (XX, YY, DD, SS, XXO, YYO, "
+                           "DDO, SSO, VR, VL)");
+  // A motion command with thousands of conditions: its ACCEPTED detail is cut at 1024 bytes.
+  std::string text = "gostraight in 0.1";
+  for (int i = 0; i < 2000; ++i) text += " until STR";
+  const ExecuteResult many = exec(text);
+  ASSERT_TRUE(many.success) << many.message;
+  ASSERT_EQ(count(Kind::kAccepted), 1);
+  for (const Reply& reply : replies_) {
+    if (reply.kind == Kind::kAccepted) {
+      EXPECT_LE(reply.detail.size(), kMaxReplyDetailBytes + kMaxShownMarkerBytes);
+      EXPECT_NE(reply.detail.find("... ("), std::string::npos) << reply.detail.substr(0, 80);
+    }
+  }
 }
 
 }  // namespace

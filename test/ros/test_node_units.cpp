@@ -218,6 +218,48 @@ TEST(HandoffQueue, WaitBelowBlocksWhileTheConsumerIsBehind) {
   queue.stop();
 }
 
+// doc/contract.md 8 "Sizes": while the consumer is stuck, items beyond the byte budget are
+// absorbed into the last waiting one: every reply kept in order, only the newest status.
+TEST(HandoffQueue, OverItsByteBudgetTickOutputsAreCoalescedKeepingEveryReply) {
+  std::promise<void> gate, taken;
+  std::shared_future<void> open = gate.get_future().share();
+  std::future<void> first_taken = taken.get_future();
+  std::vector<uint32_t> ids;
+  std::vector<double> status_times;
+  int outputs = 0;
+  TickOutputQueue queue;
+  // A budget of one output: the first pushed output is taken by the consumer (stuck on it), the
+  // second waits alone, and from the third on each is absorbed into the second.
+  queue.setByteBudget(1, tickOutputBytes, absorbTickOutput);
+  queue.start(
+      [&, open](TickOutput& output) {
+        if (outputs == 0) taken.set_value();
+        open.wait();
+        ++outputs;
+        for (const core::Reply& r : output.replies) ids.push_back(r.command_id);
+        if (output.status) status_times.push_back(output.status->time);
+      },
+      "test_budget");
+  auto output = [](uint32_t id, double t) {
+    TickOutput o;
+    o.replies.push_back(core::makeReply(core::Reply::Kind::kAccepted, t, core::LegVariables(), id));
+    o.status = LegSample{core::LegVariables(), t};
+    return o;
+  };
+  queue.push(output(1, 0.01));
+  queue.flush();
+  first_taken.wait();  // the consumer holds output 1
+  for (uint32_t id = 2; id <= 10; ++id) queue.push(output(id, 0.01 * id));
+  queue.flush();
+  EXPECT_EQ(queue.absorbed(), 8u);  // 3 ... 10 into 2
+  EXPECT_GT(queue.maxBytes(), 0u);
+  gate.set_value();
+  queue.stop();
+  EXPECT_EQ(ids, (std::vector<uint32_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));  // none dropped
+  EXPECT_EQ(status_times, (std::vector<double>{0.01, 0.1}));  // 1, then the newest (10)
+  EXPECT_EQ(outputs, 2);
+}
+
 TEST(RequestQueue, PostedJobsRunOnTheConsumerThread) {
   RequestQueue queue;
   int runs = 0;
