@@ -51,6 +51,7 @@ add_library(yamabico_leg_core
   src/core/engine/motion.cpp
   src/core/engine/period_planner.cpp
   src/core/engine/reply_log.cpp
+  src/core/engine/safety.cpp
   src/core/leg_engine.cpp
   # The one parameter schema (ROS-free), shared by leg_plan and leg_node.
   src/params/parameter_schema.cpp
@@ -166,6 +167,7 @@ if(CATKIN_ENABLE_TESTING)
     test_paper_examples
     test_leg_engine_properties
     test_hostile_inputs
+    test_velocity_and_stop
   )
   # The engine's units (test/core/engine/), one test each.
   set(YAMABICO_ENGINE_TESTS
@@ -175,8 +177,10 @@ if(CATKIN_ENABLE_TESTING)
     test_motion
     test_period_planner
     test_reply_log
+    test_safety
   )
   foreach(name ${YAMABICO_ENGINE_TESTS})
+    yamabico_require_test_files(test/core/engine/${name}.cpp)
     catkin_add_gtest(${name} test/core/engine/${name}.cpp)
     target_link_libraries(${name} yamabico_leg_core GTest::gtest_main)
   endforeach()
@@ -256,7 +260,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
   target_link_libraries(test_node_units yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver fast_clock)
+          joint_topic_driver fast_clock safety)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)

@@ -20,9 +20,13 @@ transient: synchronized # synchronized: both wheels arrive together, the larger 
                         #   `acceleration`; independent: each wheel uses `acceleration`
 control_rate: 100.0     # Hz, control period = 1 / control_rate (leg_plan --rate overrides it)
 fifo_capacity: 1024     # motion commands (the executing one and those waiting); larger: rejected
+stop_deceleration: 1.0  # m/s^2, faster wheel's deceleration in a stop (never below acceleration)
 
 # --- ROS interface (leg_node only; leg_plan checks them and ignores them) -------------------------
 odom_rate: 50.0                   # Hz, nav_msgs/Odometry on `odom` (and tf)
+cmd_vel_timeout: 0.5              # s, velocity mode without a Twist this long: to rest; <= 0: never
+cmd_vel_preempts: true            # bool, a Twist ends the sequence; false: ignored while one runs
+brain_timeout: 0.0                # s, moving with no client input this long: a stop; 0: off
 status_rate: 20.0                 # Hz, yamabico_leg/LegStatus on `leg/status`
 odom_frame: odom                  # frame id of odometry (REP-105)
 base_frame: base_link             # child frame id of odometry (REP-105)

@@ -25,6 +25,8 @@ using engine::PeriodPlanner;
 namespace {
 
 constexpr double kSameInstant = PeriodPlanner::kSameInstant;
+// The one message of a motion command refused while locked (doc/contract.md 7.2).
+constexpr const char* kEmergencyStopEngaged = "emergency stop engaged";
 
 PathSample measuredSample(const EngineUnits& u) {
   return PathSample{u.measured.time,       u.measured.pose.x, u.measured.pose.y,
@@ -72,6 +74,15 @@ ExecuteResult LegEngine::execute(std::string_view text) {
     return result;
   };
   if (!parsed.ok()) return reject(parsed.error->message());
+  if (u.safety.locked()) {
+    for (const ParsedCommand& pc : parsed.commands) {
+      if (std::holds_alternative<MotionCommand>(pc.command)) {
+        char where[96];
+        std::snprintf(where, sizeof(where), "%d:%d: ", pc.location.line, pc.location.column);
+        return reject(std::string(where) + kEmergencyStopEngaged);
+      }
+    }
+  }
   // FIFO room (README, the FIFO): a sequence that would overflow is rejected whole, and so is
   // one with an interval too small for the control rate (doc/semantics.md, interval signals).
   std::size_t room = u.fifo.room(u.motion.executing());
@@ -115,6 +126,7 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
     u.log.post(makeReply(Reply::Kind::kError, u.measured.time, u.status, 0, command.tag, message));
     return result;
   };
+  if (u.safety.locked()) return reject(kEmergencyStopEngaged);
   if (const auto problem = validateMotionCommand(command)) return reject(*problem);
   if (u.fifo.room(u.motion.executing()) == 0) {
     return reject("the FIFO is full (fifo_capacity " + std::to_string(u.parameters.fifo_capacity) +
@@ -129,6 +141,11 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
   u.log.post(std::move(accepted));
   result.success = true;
   result.ids.push_back(id);
+  // A motion command ends velocity mode; it starts at the next tick (doc/contract.md 7.1).
+  if (u.safety.velocity()) {
+    u.safety.endVelocity();
+    undoTimeout(engine::Timeout::kCmdVel, request_time_);
+  }
   return result;
 }
 
@@ -189,15 +206,227 @@ void LegEngine::tick(double time) {
   u.status = u.measuredStatus();
   ControlCommands::applyDeferred(u);
 
+  request_time_ = time;
   PeriodPlanner(u).plan(u.parameters.controlPeriod());
   u.log.release(time + kSameInstant);
   u.log.record(measuredSample(u));
+  writeProfile();
+}
 
+void LegEngine::writeProfile() {
+  EngineUnits& u = *units_;
+  const double r = u.parameters.wheel_radius;
   command_out_.right_velocity = u.profiler.right() / r;
   command_out_.left_velocity = u.profiler.left() / r;
   command_out_.profile = u.written;
+  std::string error;
   if (!driver_->write(command_out_, &error)) abort("driver write failed: " + error);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Velocity mode and stops (doc/contract.md 7.1, 7.2; doc/architecture.md "Velocity mode and
+// stops"): each acts at the instant its request is taken, inside the period planned at the last
+// tick, and the rest of that period is planned again from there.
+
+double LegEngine::requestTime(double time) const {
+  const EngineUnits& u = *units_;
+  if (!u.measured.started) return u.measured.time;
+  const double end = u.measured.time + u.parameters.controlPeriod();
+  return std::min(std::max(time, u.measured.time), end);
+}
+
+PathState LegEngine::rewindTo(double time,
+                              std::vector<std::pair<uint32_t, std::string>>* started) {
+  EngineUnits& u = *units_;
+  u.log.release(time + kSameInstant);
+  *started = u.log.dropPending();
+  u.motion.rollbackLatchTo(time + kSameInstant);
+  u.signals.rollbackTo(time + kSameInstant);
+  u.timeouts.clear();
+  // The profile as planned until `time` (joint units), followed piece by piece from the tick.
+  const double r = u.parameters.wheel_radius;
+  PathState pose = u.measured.pose;
+  double vr = u.profiler.right(), vl = u.profiler.left();
+  std::size_t kept = 0;
+  if (u.measured.started) {
+    vr = u.measured.vr;
+    vl = u.measured.vl;
+    for (WheelSegment& segment : u.written) {
+      const double dt = std::min(segment.duration, time - segment.start);
+      if (dt <= 0.0) break;
+      WheelSpeedPiece piece;
+      piece.right = SpeedPolynomial{segment.right_velocity * r, segment.right_acceleration * r, 0.0};
+      piece.left = SpeedPolynomial{segment.left_velocity * r, segment.left_acceleration * r, 0.0};
+      pose = advancePath(pose, piece, u.parameters.tread, dt);
+      vr = (segment.right_velocity + segment.right_acceleration * dt) * r;
+      vl = (segment.left_velocity + segment.left_acceleration * dt) * r;
+      segment.duration = dt;
+      ++kept;
+    }
+  }
+  u.written.resize(kept);
+  u.profiler.reset(vr, vl);
+  return pose;
+}
+
+void LegEngine::endSequence(Reply::Kind kind, double time, const PathState& pose,
+                            const std::vector<std::pair<uint32_t, std::string>>& started,
+                            const std::string& detail, ExecuteResult* result) {
+  EngineUnits& u = *units_;
+  LegVariables status = u.statusAt(pose, u.profiler.right(), u.profiler.left());
+  status.command_id = u.log.announcedId();
+  status.queued = static_cast<uint32_t>(started.size() + u.fifo.waiting());
+  auto reply = [&](Reply::Kind k, uint32_t id, const std::string& tag) {
+    u.log.post(makeReply(k, time, status, id, tag, detail));
+    if (result) result->ids.push_back(id);
+  };
+  if (u.log.announcedId() != 0) reply(kind, u.log.announcedId(), u.log.announcedTag());
+  status.command_id = 0;
+  for (const auto& [id, tag] : started) reply(Reply::Kind::kCancelled, id, tag);
+  while (!u.fifo.empty()) {
+    const QueuedCommand q = u.fifo.pop();
+    reply(Reply::Kind::kCancelled, q.id, q.command.tag);
+  }
+  u.motion.clear();
+  u.log.clearAnnounced();
+}
+
+void LegEngine::replanFrom(double time, const PathState& pose) {
+  EngineUnits& u = *units_;
+  if (u.measured.started) {
+    PeriodPlanner(u, time, pose).planTo(u.measured.time + u.parameters.controlPeriod());
+  }
+  u.log.release(time + kSameInstant);
+  if (u.measured.started) writeProfile();
+}
+
+void LegEngine::undoTimeout(engine::Timeout kind, double time) {
+  EngineUnits& u = *units_;
+  auto it = std::find_if(u.timeouts.begin(), u.timeouts.end(), [&](const auto& s) {
+    return s.kind == kind && s.time > time + kSameInstant;
+  });
+  if (it == u.timeouts.end()) return;
+  engine::TimeoutSnapshot s = std::move(*it);
+  u.timeouts.erase(it, u.timeouts.end());
+  u.log.dropSince(s.log_mark);
+  u.written.resize(s.written);
+  u.profiler = s.profiler;
+  u.motion = std::move(s.motion);
+  u.signals = s.signals;
+  // The commands accepted since the snapshot wait behind those it held.
+  for (const QueuedCommand& q : u.fifo.commands()) {
+    if (q.id >= s.next_id) s.fifo.push(q);
+  }
+  u.fifo = std::move(s.fifo);
+  // What the requests since changed: the watchdog's input and the end of velocity mode.
+  const bool velocity = u.safety.velocity();
+  const double activity = u.safety.lastActivity();
+  const double twist = u.safety.lastTwist();
+  u.safety = s.safety;
+  u.safety.activity(activity);
+  if (!velocity) u.safety.endVelocity();
+  (void)twist;
+  replanFrom(s.time, s.pose);
+}
+
+void LegEngine::activity(double time) {
+  EngineUnits& u = *units_;
+  const double t = requestTime(time);
+  request_time_ = t;
+  u.safety.activity(time);
+  undoTimeout(engine::Timeout::kBrain, t);
+}
+
+TwistResult LegEngine::velocity(const Twist& twist, double time) {
+  EngineUnits& u = *units_;
+  activity(time);
+  const double t = request_time_;
+  TwistResult result;
+  result.ignored_fields = engine::ignoredTwistFields(twist);
+  if (const std::optional<std::string> field = engine::nonFiniteTwistField(twist)) {
+    result.outcome = TwistResult::Outcome::kRejected;
+    result.message = "cmd_vel: " + *field + " is not finite (" +
+                     formatNumber(*field == "linear.x"    ? twist.linear[0]
+                                  : *field == "linear.y"  ? twist.linear[1]
+                                  : *field == "linear.z"  ? twist.linear[2]
+                                  : *field == "angular.x" ? twist.angular[0]
+                                  : *field == "angular.y" ? twist.angular[1]
+                                                          : twist.angular[2]) +
+                     "): the Twist is ignored";
+    u.log.post(makeReply(Reply::Kind::kError, t, u.status, 0, {}, result.message));
+    return result;
+  }
+  if (u.safety.locked()) {
+    result.outcome = TwistResult::Outcome::kIgnoredLocked;
+    result.message = "cmd_vel ignored: " + std::string(kEmergencyStopEngaged);
+    return result;
+  }
+  u.log.release(t + kSameInstant);
+  const bool sequence = u.log.announcedId() != 0 || u.motion.executing() || !u.fifo.empty();
+  if (sequence && !u.parameters.cmd_vel_preempts) {
+    result.outcome = TwistResult::Outcome::kIgnoredBusy;
+    result.message = "cmd_vel ignored: a motion command executes or waits (cmd_vel_preempts false)";
+    return result;
+  }
+  std::vector<std::pair<uint32_t, std::string>> started;
+  const PathState pose = rewindTo(t, &started);
+  if (sequence) {
+    endSequence(Reply::Kind::kTerminated, t, pose, started, "cmd_vel", nullptr);
+    result.outcome = TwistResult::Outcome::kPreempted;
+  }
+  const WheelTargets targets =
+      engine::velocityTargets(twist.linear[0], twist.angular[2], u.parameters);
+  result.limited = targets.limited;
+  u.safety.twist(t);
+  u.profiler.setTargets(targets.right, targets.left);
+  replanFrom(t, pose);
+  return result;
+}
+
+ExecuteResult LegEngine::stop(double time, const std::string& detail) {
+  EngineUnits& u = *units_;
+  activity(time);
+  const double t = request_time_;
+  ExecuteResult result;
+  result.success = true;
+  std::vector<std::pair<uint32_t, std::string>> started;
+  const PathState pose = rewindTo(t, &started);
+  endSequence(Reply::Kind::kAborted, t, pose, started, detail, &result);
+  u.safety.beginStop();
+  u.profiler.setTargets(0.0, 0.0, u.parameters.stopDeceleration(), TransientMode::kSynchronized);
+  replanFrom(t, pose);
+  result.message = result.ids.empty() ? "stopping: no motion command was executing or waiting"
+                                      : "stopping: " + std::to_string(result.ids.size()) +
+                                            " motion command(s) ended";
+  return result;
+}
+
+void LegEngine::emergencyStop(bool engaged, double time) {
+  EngineUnits& u = *units_;
+  if (engaged == u.safety.locked()) {
+    activity(time);
+    return;
+  }
+  if (engaged) {
+    stop(time, "emergency_stop");
+    u.safety.setLocked(true);
+  } else {
+    activity(time);
+    u.safety.setLocked(false);
+  }
+  u.status.mode = u.safety.mode(u.motion.executing() || !u.fifo.empty(), u.profiler);
+  u.status.emergency_stop = u.safety.locked();
+}
+
+bool LegEngine::locked() const { return units_->safety.locked(); }
+
+LegMode LegEngine::mode() const {
+  const EngineUnits& u = *units_;
+  return u.safety.mode(u.motion.executing() || !u.fifo.empty() || u.log.announcedId() != 0,
+                       u.profiler);
+}
+
+std::vector<EngineNotice> LegEngine::takeNotices() { return units_->log.takeNotices(); }
 
 void LegEngine::abort(const std::string& reason) {
   EngineUnits& u = *units_;
@@ -233,6 +462,8 @@ void LegEngine::abort(const std::string& reason) {
   u.log.clearAnnounced();
   u.profiler.reset(0.0, 0.0);
   u.written.clear();
+  u.timeouts.clear();
+  u.safety.endVelocity();
   u.status.queued = 0;
   WheelCommand stop;  // zero set-points, no profile
   std::string error;

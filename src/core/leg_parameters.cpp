@@ -43,6 +43,7 @@ std::string LegParameters::validate() const {
       {"max_wheel_speed", max_wheel_speed},
       {"acceleration", acceleration},
       {"control_rate", control_rate},
+      {"stop_deceleration", stop_deceleration},
   };
   for (const auto& p : positives) {
     std::string error = checkPositive(p.name, p.value);
@@ -50,6 +51,12 @@ std::string LegParameters::validate() const {
   }
   if (transient != TransientMode::kSynchronized && transient != TransientMode::kIndependent) {
     return "transient must be 'synchronized' or 'independent'";
+  }
+  if (!std::isfinite(cmd_vel_timeout)) {
+    return "cmd_vel_timeout must be finite, got " + formatNumber(cmd_vel_timeout);
+  }
+  if (!std::isfinite(brain_timeout) || brain_timeout < 0.0) {
+    return "brain_timeout must be finite and >= 0, got " + formatNumber(brain_timeout);
   }
   if (fifo_capacity < 1) {
     return "fifo_capacity must be >= 1, got " + std::to_string(fifo_capacity);

@@ -155,5 +155,21 @@ double LegVariables::value(Variable variable) const {
   return e ? this->*(e->field) : 0.0;
 }
 
+const char* legModeName(LegMode mode) {
+  switch (mode) {
+    case LegMode::kIdle:
+      return "IDLE";
+    case LegMode::kSequence:
+      return "SEQUENCE";
+    case LegMode::kVelocity:
+      return "VELOCITY";
+    case LegMode::kStopping:
+      return "STOPPING";
+    case LegMode::kLocked:
+      return "LOCKED";
+  }
+  return "?";
+}
+
 }  // namespace core
 }  // namespace yamabico_leg

@@ -16,12 +16,17 @@ void TransientProfiler::reset(double right, double left) {
 }
 
 void TransientProfiler::setTargets(double right, double left, double acceleration) {
+  setTargets(right, left, acceleration, mode_);
+}
+
+void TransientProfiler::setTargets(double right, double left, double acceleration,
+                                   TransientMode mode) {
   const double a = acceleration > 0.0 ? acceleration : acceleration_;
   right_.target = right;
   left_.target = left;
   const double dr = right - right_.speed;
   const double dl = left - left_.speed;
-  if (mode_ == TransientMode::kSynchronized) {
+  if (mode == TransientMode::kSynchronized) {
     // Both wheels arrive together (doc/contract.md 4.3): the larger change sets the duration.
     const double duration = std::max(std::abs(dr), std::abs(dl)) / a;
     for (Wheel* wheel : {&right_, &left_}) {

@@ -12,6 +12,7 @@ core::LegParameters toLegParameters(const ParameterValues& values) {
   leg.transient = *core::transientModeFromName(values.text("transient"));  // a schema choice
   leg.control_rate = values.number("control_rate");
   leg.fifo_capacity = static_cast<std::size_t>(values.integer("fifo_capacity"));
+  leg.stop_deceleration = values.number("stop_deceleration");
   return leg;
 }
 

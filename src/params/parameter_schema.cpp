@@ -96,7 +96,20 @@ std::vector<ParameterSpec> buildSchema() {
                      "10 kHz, what a ROS timer and the engine's per-tick work can hold"));
   t.push_back(integer("fifo_capacity", 1024, "commands", 1, 1000000, kCore,
                       "motion commands (the executing one and those waiting); more are rejected"));
+  t.push_back(number("stop_deceleration", 1.0, "m/s^2", 0.001, 100.0, kCore,
+                     "deceleration of the faster wheel in a stop (leg/stop, emergency stop, brain "
+                     "timeout), both wheels together; never below acceleration (the larger one "
+                     "applies)"));
   // --- leg_node.
+  t.push_back(number("cmd_vel_timeout", 0.5, "s", -1.0, 3600.0, kNode,
+                     "in velocity mode, no Twist on cmd_vel for this long: the targets go to 0 "
+                     "at acceleration; <= 0: never"));
+  t.push_back(boolean("cmd_vel_preempts", true, kNode,
+                      "a Twist ends the executing sequence (TERMINATED / CANCELLED, detail "
+                      "cmd_vel); false: Twists are ignored while one executes or waits"));
+  t.push_back(number("brain_timeout", 0.0, "s", 0.0, 3600.0, kNode,
+                     "while moving, nothing from any client (topics, leg/ services, "
+                     "leg/heartbeat) for this long: a stop (detail brain_timeout); 0: off"));
   t.push_back(number("odom_rate", 50.0, "Hz", 0.1, 10000.0, kNode,
                      "nav_msgs/Odometry on odom and tf (published on control ticks)"));
   t.push_back(number("status_rate", 20.0, "Hz", 0.1, 10000.0, kNode,

@@ -216,6 +216,26 @@ std::string ControlLoop::OnLoop::takeLoopStatistics() {
   return summary;
 }
 
+// Velocity commands and stops (doc/contract.md 7.1, 7.2): the engine acts at the instant the
+// request is taken, the engine time now.
+
+core::TwistResult ControlLoop::OnLoop::velocity(const core::Twist& twist) {
+  loop_.prediction_.markStale();
+  return loop_.engine_->velocity(twist, loop_.clock_->lateness(0.0));
+}
+
+core::ExecuteResult ControlLoop::OnLoop::stop() {
+  loop_.prediction_.markStale();
+  return loop_.engine_->stop(loop_.clock_->lateness(0.0));
+}
+
+void ControlLoop::OnLoop::emergencyStop(bool engaged) {
+  loop_.prediction_.markStale();
+  loop_.engine_->emergencyStop(engaged, loop_.clock_->lateness(0.0));
+}
+
+void ControlLoop::OnLoop::activity() { loop_.engine_->activity(loop_.clock_->lateness(0.0)); }
+
 // ---------------------------------------------------------------------------------------------
 // The control thread
 
@@ -331,6 +351,9 @@ void ControlLoop::updatePrediction(double t) {
 }
 
 void ControlLoop::takeReplies() {
+  for (const core::EngineNotice& notice : engine_->takeNotices()) {
+    ROS_WARN("leg_node: %s (t = %.3f s)", notice.text.c_str(), notice.time);
+  }
   for (core::Reply& reply : engine_->takeReplies()) {
     if (changesQueue(reply.kind)) prediction_.markStale();
     pending_.replies.push_back(std::move(reply));

@@ -152,6 +152,12 @@ class ControlLoop::OnLoop {
   void reject(const std::string& tag, const std::string& detail);
   // The loop statistics since the start or the previous call; counting starts again.
   std::string takeLoopStatistics();
+  // doc/contract.md 7.1, 7.2, at the engine time the request is taken (now).
+  core::TwistResult velocity(const core::Twist& twist);
+  core::ExecuteResult stop();
+  void emergencyStop(bool engaged);
+  // Input from a client (the brain watchdog); the instant of the execute() calls that follow.
+  void activity();
 
  private:
   friend class ControlLoop;

@@ -91,15 +91,22 @@ template <class Request, class Response>
 void LegInterface::serve(ros::NodeHandle& nh, const std::string& name,
                          std::function<Query(const Request&, std::string* error)> parse,
                          std::function<void(const core::ExecuteResult&, Response*)> fill) {
-  boost::function<bool(Request&, Response&)> handler = [this, parse, fill](Request& request,
-                                                                           Response& response) {
+  // A call of a leg/ service is client input for the brain watchdog (doc/contract.md 7.2).
+  const bool client = name.rfind("leg/", 0) == 0;
+  boost::function<bool(Request&, Response&)> handler = [this, parse, fill, client](
+                                                           Request& request, Response& response) {
     core::ExecuteResult result;
     std::string error;
     const Query query = parse(request, &error);
     if (!query) {
+      if (client) loop_->post([](ControlLoop::OnLoop& on_loop) { on_loop.activity(); });
       result.message = error;
-    } else if (!loop_->call([&](ControlLoop::OnLoop& on_loop) { result = query(on_loop); },
-                            &error)) {
+    } else if (!loop_->call(
+                   [&](ControlLoop::OnLoop& on_loop) {
+                     if (client) on_loop.activity();
+                     result = query(on_loop);
+                   },
+                   &error)) {
       result = core::ExecuteResult();
       result.message = error;
     }
@@ -157,6 +164,13 @@ LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Con
         },
         fillSuccessAndMessage<std_srvs::Trigger::Response>);
   }
+  serve<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      nh, "leg/stop",
+      [](const std_srvs::Trigger::Request&, std::string*) -> Query {
+        return [](ControlLoop::OnLoop& loop) { return loop.stop(); };
+      },
+      fillSuccessAndMessage<std_srvs::Trigger::Response>);
+  subscribeSafety(nh);
   // Node-private (README, "Time, threads and faults"): the loop statistics since the start or
   // the previous call, then counting starts again (bench/node_bench.py measures windows with it).
   serve<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
@@ -173,6 +187,7 @@ LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, Con
 }
 
 void LegInterface::shutdown() {
+  for (auto& subscriber : safety_subscribers_) subscriber.shutdown();
   command_subscriber_.shutdown();
   command_text_subscriber_.shutdown();
   for (auto& service : services_) service.shutdown();
@@ -184,11 +199,13 @@ void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
   if (!fromRos(*msg, &command, &error)) {
     ROS_WARN("leg/command rejected: %s", error.c_str());
     loop_->post([tag = msg->tag, error](ControlLoop::OnLoop& loop) {
+      loop.activity();
       loop.reject(tag, "leg/command: " + error);
     });
     return;
   }
   loop_->post([command = std::move(command)](ControlLoop::OnLoop& loop) {
+    loop.activity();
     const core::ExecuteResult result = loop.execute(command);
     if (!result.success) ROS_WARN("leg/command rejected: %s", result.message.c_str());
   });
@@ -196,8 +213,68 @@ void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
 
 void LegInterface::onCommandText(const std_msgs::String::ConstPtr& msg) {
   loop_->post([msg](ControlLoop::OnLoop& loop) {
+    loop.activity();
     const core::ExecuteResult result = loop.execute(std::string_view(msg->data));
     if (!result.success) ROS_WARN("leg/command_text rejected: %s", result.message.c_str());
+  });
+}
+
+}  // namespace yamabico_leg
+
+// ---------------------------------------------------------------------------------------------
+// Velocity commands and safety (doc/contract.md 7.1, 7.2)
+
+namespace yamabico_leg {
+
+void LegInterface::subscribeSafety(ros::NodeHandle& nh) {
+  const auto hints = ros::TransportHints().tcpNoDelay();
+  safety_subscribers_.push_back(nh.subscribe("cmd_vel", 100, &LegInterface::onTwist, this, hints));
+  safety_subscribers_.push_back(
+      nh.subscribe("leg/heartbeat", 10, &LegInterface::onHeartbeat, this, hints));
+  safety_subscribers_.push_back(
+      nh.subscribe("leg/emergency_stop", 10, &LegInterface::onEmergencyStop, this, hints));
+}
+
+void LegInterface::onTwist(const geometry_msgs::Twist::ConstPtr& msg) {
+  loop_->post([twist = fromRos(*msg)](ControlLoop::OnLoop& loop) {
+    using Outcome = core::TwistResult::Outcome;
+    const core::TwistResult result = loop.velocity(twist);
+    if (!result.ignored_fields.empty()) {
+      std::string fields;
+      for (const std::string& f : result.ignored_fields) fields += " " + f;
+      ROS_WARN_THROTTLE(5.0, "cmd_vel: only linear.x and angular.z are used; ignored:%s",
+                        fields.c_str());
+    }
+    switch (result.outcome) {
+      case Outcome::kRejected:
+        ROS_ERROR_THROTTLE(1.0, "%s", result.message.c_str());
+        break;
+      case Outcome::kIgnoredBusy:
+      case Outcome::kIgnoredLocked:
+        ROS_WARN_THROTTLE(5.0, "%s", result.message.c_str());
+        break;
+      case Outcome::kPreempted:
+        ROS_INFO("cmd_vel: the sequence is preempted (TERMINATED / CANCELLED, detail cmd_vel)");
+        break;
+      case Outcome::kApplied:
+        break;
+    }
+  });
+}
+
+void LegInterface::onHeartbeat(const std_msgs::Empty::ConstPtr&) {
+  loop_->post([](ControlLoop::OnLoop& loop) { loop.activity(); });
+}
+
+void LegInterface::onEmergencyStop(const std_msgs::Bool::ConstPtr& msg) {
+  const bool engaged = msg->data;
+  loop_->post([engaged](ControlLoop::OnLoop& loop) {
+    loop.emergencyStop(engaged);
+    if (engaged) {
+      ROS_WARN("leg/emergency_stop: engaged: stopping; motion commands are rejected until false");
+    } else {
+      ROS_INFO("leg/emergency_stop: released");
+    }
   });
 }
 

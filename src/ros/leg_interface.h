@@ -14,6 +14,9 @@
 #include <ros/node_handle.h>
 #include <ros/service_server.h>
 #include <ros/subscriber.h>
+#include <geometry_msgs/Twist.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Empty.h>
 #include <std_msgs/String.h>
 
 #include "control_loop.h"
@@ -48,10 +51,16 @@ class LegInterface {
 
   void onCommand(const MotionCommand::ConstPtr& msg);
   void onCommandText(const std_msgs::String::ConstPtr& msg);
+  // doc/contract.md 7.1, 7.2: cmd_vel, leg/heartbeat, leg/emergency_stop (leg/stop is served).
+  void onTwist(const geometry_msgs::Twist::ConstPtr& msg);
+  void onHeartbeat(const std_msgs::Empty::ConstPtr& msg);
+  void onEmergencyStop(const std_msgs::Bool::ConstPtr& msg);
+  void subscribeSafety(ros::NodeHandle& nh);
 
   ControlLoop* loop_;
   ros::Subscriber command_subscriber_;
   ros::Subscriber command_text_subscriber_;
+  std::vector<ros::Subscriber> safety_subscribers_;  // cmd_vel, leg/heartbeat, leg/emergency_stop
   std::vector<ros::ServiceServer> services_;
 };
 

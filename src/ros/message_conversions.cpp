@@ -58,6 +58,12 @@ LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp,
   msg.cns = status.cns;
   msg.command_id = status.command_id;
   msg.queued = status.queued;
+  static_assert(LegStatus::LOCKED == static_cast<uint8_t>(core::LegMode::kLocked) &&
+                    LegStatus::STOPPING == static_cast<uint8_t>(core::LegMode::kStopping) &&
+                    LegStatus::VELOCITY == static_cast<uint8_t>(core::LegMode::kVelocity),
+                "LegStatus.msg's modes are the core's");
+  msg.mode = static_cast<uint8_t>(status.mode);
+  msg.emergency_stop = status.emergency_stop;
   return msg;
 }
 
@@ -77,7 +83,18 @@ core::LegVariables fromRos(const LegStatus& msg) {
   status.cns = msg.cns;
   status.command_id = msg.command_id;
   status.queued = msg.queued;
+  status.mode = msg.mode <= static_cast<uint8_t>(core::LegMode::kLocked)
+                    ? static_cast<core::LegMode>(msg.mode)
+                    : core::LegMode::kIdle;
+  status.emergency_stop = msg.emergency_stop;
   return status;
+}
+
+core::Twist fromRos(const geometry_msgs::Twist& msg) {
+  core::Twist twist;
+  twist.linear = {msg.linear.x, msg.linear.y, msg.linear.z};
+  twist.angular = {msg.angular.x, msg.angular.y, msg.angular.z};
+  return twist;
 }
 
 Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame) {

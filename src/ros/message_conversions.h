@@ -8,6 +8,7 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/time.h>
 #include <sensor_msgs/JointState.h>
@@ -39,6 +40,8 @@ bool isFinalReply(uint8_t kind);
 LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp, const std::string& frame);
 Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame);
 core::LegVariables fromRos(const LegStatus& status);
+// cmd_vel (doc/contract.md 7.1): every field as it came (checked by the engine).
+core::Twist fromRos(const geometry_msgs::Twist& twist);
 
 // Structured motion commands. fromRos is false with `error` on an unknown operation, condition
 // kind or variable name; values are checked later by the engine.

@@ -63,6 +63,9 @@ bool loadNodeOptions(const ros::NodeHandle& nh, const ros::NodeHandle& p, NodeOp
   }
   NodeOptions o;
   o.leg = params::toLegParameters(values);
+  o.leg.cmd_vel_timeout = values.number("cmd_vel_timeout");
+  o.leg.cmd_vel_preempts = values.boolean("cmd_vel_preempts");
+  o.leg.brain_timeout = values.number("brain_timeout");
   o.left_wheel_joint = values.text("left_wheel_joint");
   o.right_wheel_joint = values.text("right_wheel_joint");
   o.odom_rate = values.number("odom_rate");
@@ -94,6 +97,10 @@ bool loadNodeOptions(const ros::NodeHandle& nh, const ros::NodeHandle& p, NodeOp
   if (!problem.empty()) {
     *error = problem;
     return false;
+  }
+  if (o.leg.stop_deceleration < o.leg.acceleration) {
+    ROS_WARN("~stop_deceleration %g m/s^2 is below ~acceleration %g m/s^2: stops decelerate at %g",
+             o.leg.stop_deceleration, o.leg.acceleration, o.leg.stopDeceleration());
   }
   *options = std::move(o);
   return true;

@@ -108,6 +108,23 @@ class LegClient {
         timeout);
   }
 
+  // Waits until a status received from now on satisfies pred (runs under the lock).
+  bool waitForStatus(const std::function<bool(const LegStatus&)>& pred, double timeout) {
+    std::size_t seen;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seen = statuses_.size();
+    }
+    return waitUntil(
+        [&] {
+          for (std::size_t i = seen; i < statuses_.size(); ++i) {
+            if (pred(statuses_[i])) return true;
+          }
+          return false;
+        },
+        timeout);
+  }
+
   std::vector<Reply> replies() {
     std::lock_guard<std::mutex> lock(mutex_);
     return replies_;

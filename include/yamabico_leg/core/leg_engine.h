@@ -15,6 +15,7 @@
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 #include "yamabico_leg/core/reply.h"
+#include "yamabico_leg/core/engine/safety.h"
 #include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
@@ -29,6 +30,27 @@ struct ExecuteResult {
   std::string message;         // the error when !success
   std::vector<uint32_t> ids;   // ids of the queued motion commands, in order
   std::vector<double> values;  // values of the `get`s, in order
+};
+
+// Something the node logs as a WARN (the cmd_vel timeout, the brain timeout), at its instant.
+struct EngineNotice {
+  double time = 0.0;
+  std::string text;
+};
+
+// What became of a Twist (doc/contract.md 7.1).
+struct TwistResult {
+  enum class Outcome {
+    kApplied,        // the new targets, in velocity mode
+    kPreempted,      // applied; the executing command TERMINATED, the waiting ones CANCELLED
+    kIgnoredBusy,    // cmd_vel_preempts false and a motion command executes or waits
+    kIgnoredLocked,  // the emergency stop is engaged
+    kRejected,       // a non-finite field: an ERROR reply naming it, the targets unchanged
+  };
+  Outcome outcome = Outcome::kApplied;
+  std::string message;                       // kRejected: the error
+  std::vector<std::string> ignored_fields;   // non-zero fields other than linear.x, angular.z
+  bool limited = false;                      // the wheel targets were scaled to max_wheel_speed
 };
 
 // A point of a travelled or predicted path.
@@ -71,6 +93,29 @@ class LegEngine {
   // zero set-points written to the driver at once.
   void abort(const std::string& reason);
 
+  // doc/contract.md 7 (velocity commands, stopping and safety). `time` is the engine time at
+  // which the request is taken, between the last tick and the end of the period it planned
+  // (clamped into it): it acts at that instant, inside the period (doc/architecture.md
+  // "Velocity mode and stops"). Each also counts as client input for the brain watchdog.
+  //
+  // A Twist on cmd_vel: targets rts = v + w tread / 2, lts = v - w tread / 2 (scaled together
+  // to max_wheel_speed), reached with the transient profiler.
+  TwistResult velocity(const Twist& twist, double time);
+  // leg/stop: the executing command ABORTED with `detail`, the waiting ones CANCELLED, velocity
+  // mode ended, both wheels braked to rest together at stopDeceleration() (synchronized).
+  // The message says what it ended.
+  ExecuteResult stop(double time, const std::string& detail = "stop");
+  // leg/emergency_stop: true stops as stop() does (detail `emergency_stop`) and locks: motion
+  // commands are rejected and Twists ignored until false. Repeated values change nothing.
+  void emergencyStop(bool engaged, double time);
+  bool locked() const;
+  // Input from a client at `time` (any topic or service of doc/contract.md 7.2, brain watchdog):
+  // also the instant of the execute() calls that follow (a motion command ends velocity mode).
+  void activity(double time);
+  LegMode mode() const;
+  // The WARNs of events that have happened (released like replies), in order.
+  std::vector<EngineNotice> takeNotices();
+
   // Replies made since the last call, in order.
   std::vector<Reply> takeReplies();
 
@@ -93,6 +138,25 @@ class LegEngine {
  private:
   // validateControlCommand, and for `set` an interval the control rate can signal.
   std::optional<std::string> checkControl(const ControlCommand& command) const;
+  // The engine time of a request: `time` clamped into the period planned at the last tick.
+  double requestTime(double time) const;
+  // Back to `time` inside the planned period: the replies until then released, everything
+  // planned after it dropped (the commands it would have started are returned, {id, tag}); the
+  // profile cut there; the latch and signals as they were then; the profiler at the wheel speeds
+  // then (with no transient). Returns the pose then.
+  PathState rewindTo(double time, std::vector<std::pair<uint32_t, std::string>>* started);
+  // Ends what executes at the rewound instant with `kind` (TERMINATED / ABORTED) and cancels
+  // the rest, all with `detail`.
+  void endSequence(Reply::Kind kind, double time, const PathState& pose,
+                   const std::vector<std::pair<uint32_t, std::string>>& started,
+                   const std::string& detail, ExecuteResult* result);
+  // Undoes the earliest timeout of `kind` located after `time` (a request taken before it).
+  void undoTimeout(engine::Timeout kind, double time);
+  // Plans from `time` and `pose` to the end of the period, releases what happened until `time`
+  // and writes the new profile to the driver.
+  void replanFrom(double time, const PathState& pose);
+  void writeProfile();
+  double request_time_ = 0.0;  // of the requests being taken (activity())
   // The units (include/yamabico_leg/core/engine/): copied whole by predictPath.
   std::unique_ptr<engine::EngineUnits> units_;
   WheelInterface* driver_;

@@ -25,9 +25,18 @@ struct LegParameters {
   TransientMode transient = TransientMode::kSynchronized;
   double control_rate = 100.0;       // Hz
   std::size_t fifo_capacity = 1024;  // motion commands: the executing one and those waiting
+  // doc/contract.md 7.1 and 7.2 (velocity commands, stopping and safety).
+  double cmd_vel_timeout = 0.5;    // s without a Twist in velocity mode: targets 0; <= 0: off
+  bool cmd_vel_preempts = true;    // a Twist ends the sequence; false: ignored while it runs
+  double stop_deceleration = 1.0;  // m/s^2 of the faster wheel in a stop (at least acceleration)
+  double brain_timeout = 0.0;      // s without any client input while moving: a stop; 0: off
 
   double halfTread() const { return 0.5 * tread; }  // the paper's dt
   double controlPeriod() const { return 1.0 / control_rate; }
+  // The deceleration of a stop: stop_deceleration, never below acceleration (doc/contract.md 7.2).
+  double stopDeceleration() const {
+    return stop_deceleration > acceleration ? stop_deceleration : acceleration;
+  }
 
   // Empty when valid, else what is wrong ("tread must be > 0, got -1").
   std::string validate() const;

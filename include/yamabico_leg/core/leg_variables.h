@@ -41,6 +41,16 @@ std::string formatNumber(double value);
 // |VR - VL| at or below this is "moving straight" (doc/contract.md 2).
 constexpr double kStraightTolerance = 1e-9;
 
+// What the leg is doing (doc/contract.md 7.2; LegStatus.msg's `mode`, same numbering).
+enum class LegMode : uint8_t {
+  kIdle = 0,      // no motion command, no velocity mode (possibly still braking to rest)
+  kSequence = 1,  // a motion command executes or waits
+  kVelocity = 2,  // cmd_vel targets (doc/contract.md 7.1)
+  kStopping = 3,  // a stop (leg/stop, brain timeout) brakes the wheels to rest
+  kLocked = 4,    // the emergency stop is engaged
+};
+const char* legModeName(LegMode mode);  // "IDLE", ...
+
 struct LegVariables {
   double xx = 0.0;   // m, odom frame
   double yy = 0.0;   // m
@@ -56,6 +66,8 @@ struct LegVariables {
   bool cns = true;          // both wheels at their target speeds (zero acceleration)
   uint32_t command_id = 0;  // executing motion command, 0 when idle
   uint32_t queued = 0;      // motion commands waiting behind it
+  LegMode mode = LegMode::kIdle;
+  bool emergency_stop = false;  // engaged (doc/contract.md 7.2)
 
   double value(Variable variable) const;
 };

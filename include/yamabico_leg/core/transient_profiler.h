@@ -16,6 +16,9 @@ class TransientProfiler {
   // profiler's own. Synchronized: the wheel with the larger change uses the acceleration and the
   // other one is scaled to arrive at the same instant; independent: each uses it.
   void setTargets(double right, double left, double acceleration = 0.0);
+  // As above in the given mode, whatever the profiler's own (a stop is always synchronized:
+  // doc/contract.md 7.2, the path keeps its curvature while braking).
+  void setTargets(double right, double left, double acceleration, TransientMode mode);
   // Jumps to the given speeds with no transient (emergency stop, initial state).
   void reset(double right, double left);
 

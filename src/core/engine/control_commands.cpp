@@ -39,6 +39,11 @@ void ControlCommands::update(EngineUnits& units, Variable variable, double value
   units.status.*c->status = value;
   units.motion.shiftLatch(c->reference, delta);
   if (c->signal) units.signals.shift(*c->signal, delta);
+  for (TimeoutSnapshot& s : units.timeouts) {
+    s.pose.*c->pose += delta;
+    s.motion.shiftLatch(c->reference, delta);
+    if (c->signal) s.signals.shift(*c->signal, delta);
+  }
   units.log.shiftPending([&](Reply& planned) {
     planned.status.*c->status += delta;
     if (planned.kind == Reply::Kind::kSignal && c->signal && planned.interval == c->signal) {

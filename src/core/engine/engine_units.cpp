@@ -23,6 +23,8 @@ LegVariables EngineUnits::statusAt(const PathState& pose, double vr, double vl) 
   st.cns = profiler.constantSpeed();
   st.command_id = motion.id();
   st.queued = static_cast<uint32_t>(fifo.waiting());
+  st.mode = safety.mode(motion.executing() || !fifo.empty(), profiler);
+  st.emergency_stop = safety.locked();
   return st;
 }
 

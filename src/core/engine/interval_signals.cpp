@@ -59,8 +59,21 @@ void IntervalSignals::passed(Interval interval, const Crossing& crossing) {
   now_[index(interval)].reference = crossing.threshold;
 }
 
+void IntervalSignals::passed(Interval interval, const Crossing& crossing, double time) {
+  passes_.push_back(Pass{time, index(interval), now_[index(interval)].reference});
+  passed(interval, crossing);
+}
+
 void IntervalSignals::markTick() {
   for (std::size_t i = 0; i < now_.size(); ++i) tick_reference_[i] = now_[i].reference;
+  passes_.clear();
+}
+
+void IntervalSignals::rollbackTo(double time) {
+  while (!passes_.empty() && passes_.back().time > time) {
+    now_[passes_.back().index].reference = passes_.back().before;
+    passes_.pop_back();
+  }
 }
 
 void IntervalSignals::rollback() {
@@ -70,6 +83,9 @@ void IntervalSignals::rollback() {
 void IntervalSignals::shift(Interval interval, double delta) {
   now_[index(interval)].reference += delta;
   tick_reference_[index(interval)] += delta;
+  for (Pass& p : passes_) {
+    if (p.index == index(interval)) p.before += delta;
+  }
 }
 
 }  // namespace engine

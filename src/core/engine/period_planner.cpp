@@ -12,6 +12,10 @@ PeriodPlanner::PeriodPlanner(EngineUnits& units, int signal_budget)
       time_(units.measured.time),
       pose_(units.measured.pose) {}
 
+PeriodPlanner::PeriodPlanner(EngineUnits& units, double time, const PathState& pose,
+                             int signal_budget)
+    : units_(units), signal_budget_(signal_budget), time_(time), pose_(pose) {}
+
 ConditionModel PeriodPlanner::model() const {
   return ConditionModel(units_.profiler.piece(), pose_, units_.profiler.constantSpeed(),
                         units_.parameters);
@@ -25,6 +29,8 @@ void PeriodPlanner::start(QueuedCommand queued) {
   ExecutingMotion& motion = units_.motion;
   const std::string note = motion.start(std::move(queued), pose_, &units_.profiler,
                                         units_.parameters, units_.log.quiet());
+  motion.noteStart(time_);
+  units_.safety.commandStarted();
   const PathSample sample{time_,
                           pose_.x,
                           pose_.y,
@@ -177,7 +183,7 @@ void PeriodPlanner::coalesceSignals() {
     const double count = std::floor(std::abs(moved) / signal.interval);
     if (!(count >= 1.0)) continue;
     const double threshold = signal.reference + std::copysign(count * signal.interval, moved);
-    signals.passed(interval, IntervalSignals::Crossing{0.0, threshold});
+    signals.passed(interval, IntervalSignals::Crossing{0.0, threshold}, time_);
     const ExecutingMotion& motion = units_.motion;
     Reply reply = makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
                                   motion.tag(), time_, cursorStatus());
@@ -189,14 +195,21 @@ void PeriodPlanner::coalesceSignals() {
 void PeriodPlanner::plan(double period) {
   ExecutingMotion& motion = units_.motion;
   IntervalSignals& signals = units_.signals;
-  const double end = time_ + period;
   units_.written.clear();
+  units_.timeouts.clear();
   settle();
   // The status of the tick instant, before later commands of the period latch anything.
   units_.status = units_.measuredStatus();
   motion.markTick();
   signals.markTick();
-  const double tick_time = time_;
+  planTo(time_ + period);
+}
+
+void PeriodPlanner::planTo(double end) {
+  ExecutingMotion& motion = units_.motion;
+  IntervalSignals& signals = units_.signals;
+  const double tick_time = units_.measured.time;
+  const double period = units_.parameters.controlPeriod();
   while (time_ < end) {
     const bool coalescing = signal_budget_ <= 0;
     const double h = std::min(end - time_, units_.profiler.timeToBreakpoint());
@@ -213,6 +226,14 @@ void PeriodPlanner::plan(double period) {
     }
     const std::optional<double> brake = motion.brakeInstant(piece, te);
     if (brake) te = std::min(te, *brake);
+    // The timeouts of doc/contract.md 7.1 and 7.2 are instants known in advance. Whether the leg
+    // moves only changes at an event, so it is decided at the piece's start.
+    const double cmd_vel_at = std::max(0.0, units_.safety.cmdVelDeadline(units_.parameters) - time_);
+    const double brain_at =
+        moving(units_.profiler)
+            ? std::max(0.0, units_.safety.brainDeadline(units_.parameters) - time_)
+            : Safety::kNever;
+    te = std::min({te, cmd_vel_at, brain_at});
 
     const double piece_start = time_;
     if (time_ + te >= end - kSameInstant * period) {
@@ -229,7 +250,7 @@ void PeriodPlanner::plan(double period) {
     auto signalIfHere = [&](Interval interval, const std::optional<IntervalSignals::Crossing>& c) {
       if (!c || !here(c->time)) return;
       --signal_budget_;
-      signals.passed(interval, *c);
+      signals.passed(interval, *c, time_);
       units_.log.plan(makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
                                       motion.tag(), time_, cursorStatus()));
     };
@@ -242,14 +263,59 @@ void PeriodPlanner::plan(double period) {
     } else if (brake && here(*brake)) {
       motion.beginBrake(&units_.profiler);
     }
+    timeoutsHere(here(cmd_vel_at), here(brain_at));
     settle();
     // Replies within kSameInstant of the tick are released with it (LegEngine::tick): a command
     // started and ended in that instant (a transient below 1e-12 s) is not the tick's command.
     if (time_ <= tick_time + kSameInstant) {
       units_.status.command_id = motion.id();
       units_.status.queued = static_cast<uint32_t>(units_.fifo.waiting());
+      units_.status.mode = units_.safety.mode(motion.executing() || !units_.fifo.empty(),
+                                              units_.profiler);
     }
   }
+}
+
+void PeriodPlanner::snapshot(Timeout kind) {
+  units_.timeouts.emplace_back(kind, time_, pose_, units_.profiler, units_.motion, units_.fifo,
+                               units_.signals, units_.safety, units_.written.size(),
+                               units_.log.mark(), units_.next_id);
+}
+
+void PeriodPlanner::timeoutsHere(bool cmd_vel, bool brain) {
+  const LegParameters& p = units_.parameters;
+  if (cmd_vel && units_.safety.velocity()) {
+    snapshot(Timeout::kCmdVel);
+    units_.safety.endVelocity();
+    units_.profiler.setTargets(0.0, 0.0);  // uniform deceleration (doc/contract.md 4.3)
+    units_.log.planNotice(time_, "cmd_vel: no Twist for " + shortNumber(p.cmd_vel_timeout) +
+                                     " s (cmd_vel_timeout): the wheels decelerate to rest");
+  }
+  if (brain && moving(units_.profiler) && time_ >= units_.safety.brainDeadline(p) - 1e-12) {
+    snapshot(Timeout::kBrain);
+    units_.log.planNotice(time_, "brain_timeout: nothing from any client for " +
+                                     shortNumber(time_ - units_.safety.lastActivity()) +
+                                     " s (brain_timeout " + shortNumber(p.brain_timeout) +
+                                     " s): stopping");
+    stopHere("brain_timeout");
+  }
+}
+
+void PeriodPlanner::stopHere(const std::string& detail) {
+  ExecutingMotion& motion = units_.motion;
+  if (motion.executing()) {
+    units_.log.plan(
+        makeReply(Reply::Kind::kAborted, time_, cursorStatus(), motion.id(), motion.tag(), detail));
+  }
+  motion.clear();
+  while (!units_.fifo.empty()) {
+    const QueuedCommand q = units_.fifo.pop();
+    units_.log.plan(
+        makeReply(Reply::Kind::kCancelled, time_, cursorStatus(), q.id, q.command.tag, detail));
+  }
+  units_.safety.beginStop();
+  units_.profiler.setTargets(0.0, 0.0, units_.parameters.stopDeceleration(),
+                             TransientMode::kSynchronized);
 }
 
 }  // namespace engine

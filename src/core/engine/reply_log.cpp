@@ -1,5 +1,7 @@
 #include "yamabico_leg/core/engine/reply_log.h"
 
+#include <algorithm>
+
 namespace yamabico_leg {
 namespace core {
 namespace engine {
@@ -7,7 +9,30 @@ namespace engine {
 void ReplyLog::plan(Reply reply) {
   Pending p;
   p.reply = std::move(reply);
+  p.seq = planned_++;
   pending_.push_back(std::move(p));
+}
+
+void ReplyLog::planNotice(double time, std::string text) {
+  if (quiet_) return;
+  Pending p;
+  p.reply.time = time;
+  p.reply.detail = std::move(text);
+  p.seq = planned_++;
+  p.notice = true;
+  pending_.push_back(std::move(p));
+}
+
+void ReplyLog::dropSince(uint64_t mark) {
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
+                                [mark](const Pending& p) { return p.seq >= mark; }),
+                 pending_.end());
+}
+
+std::vector<EngineNotice> ReplyLog::takeNotices() {
+  std::vector<EngineNotice> out;
+  out.swap(notices_);
+  return out;
 }
 
 void ReplyLog::plan(Reply reply, const PathSample& sample) {
@@ -20,7 +45,9 @@ void ReplyLog::release(double upto) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < pending_.size(); ++i) {
     Pending& p = pending_[i];
-    if (p.reply.time <= upto) {
+    if (p.reply.time <= upto && p.notice) {
+      notices_.push_back(EngineNotice{p.reply.time, std::move(p.reply.detail)});
+    } else if (p.reply.time <= upto) {
       if (p.reply.kind == Reply::Kind::kStarted) {
         announced_id_ = p.reply.command_id;
         announced_tag_ = p.reply.tag;
@@ -41,7 +68,7 @@ void ReplyLog::release(double upto) {
 std::vector<std::pair<uint32_t, std::string>> ReplyLog::dropPending() {
   std::vector<std::pair<uint32_t, std::string>> never_started;
   for (const Pending& p : pending_) {
-    if (p.reply.kind == Reply::Kind::kStarted && p.reply.command_id != announced_id_) {
+    if (!p.notice && p.reply.kind == Reply::Kind::kStarted && p.reply.command_id != announced_id_) {
       never_started.emplace_back(p.reply.command_id, p.reply.tag);
     }
   }
@@ -63,6 +90,7 @@ std::vector<PathSample> ReplyLog::takeSamples() {
 
 void ReplyLog::clearOutput() {
   released_.clear();
+  notices_.clear();
   samples_.clear();
 }
 

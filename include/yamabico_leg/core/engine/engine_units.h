@@ -11,6 +11,7 @@
 #include "yamabico_leg/core/engine/interval_signals.h"
 #include "yamabico_leg/core/engine/motion.h"
 #include "yamabico_leg/core/engine/reply_log.h"
+#include "yamabico_leg/core/engine/safety.h"
 #include "yamabico_leg/core/leg_parameters.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/odometry.h"
@@ -28,6 +29,28 @@ struct Measurement {
   PathState pose;
   double vr = 0.0;  // m/s, wheel surface speeds
   double vl = 0.0;
+};
+
+// The state at a timeout event the period planner acted on (doc/contract.md 7.1, 7.2), so that a
+// request taken before that instant (a Twist, a motion command, any client input) can undo it:
+// planning resumes from here as if the event had not been located.
+struct TimeoutSnapshot {
+  TimeoutSnapshot(Timeout k, double t, const PathState& p, const TransientProfiler& pr,
+                  const ExecutingMotion& m, const CommandFifo& f, const IntervalSignals& si,
+                  const Safety& sa, std::size_t w, uint64_t mark, uint32_t id)
+      : kind(k), time(t), pose(p), profiler(pr), motion(m), fifo(f), signals(si), safety(sa),
+        written(w), log_mark(mark), next_id(id) {}
+  Timeout kind;
+  double time;
+  PathState pose;
+  TransientProfiler profiler;
+  ExecutingMotion motion;
+  CommandFifo fifo;
+  IntervalSignals signals;
+  Safety safety;
+  std::size_t written;  // segments of the profile before the instant
+  uint64_t log_mark;    // ReplyLog::mark() then
+  uint32_t next_id;     // commands accepted since are not in `fifo`
 };
 
 struct EngineUnits {
@@ -52,6 +75,8 @@ struct EngineUnits {
   IntervalSignals signals;
   ReplyLog log;
   ControlCommands controls;
+  Safety safety;
+  std::vector<TimeoutSnapshot> timeouts;  // acted on in the period planned at the last tick
   uint32_t next_id = 1;  // of the next accepted motion command
   Measurement measured;
   LegVariables status;                // at the last tick, with `update`s applied since

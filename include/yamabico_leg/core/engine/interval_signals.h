@@ -6,6 +6,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "yamabico_leg/core/engine/condition_model.h"
 #include "yamabico_leg/core/leg_parameters.h"
@@ -53,11 +54,15 @@ class IntervalSignals {
   // The signal at `crossing` was made: the next interval counts from its exact threshold (not
   // from the value reached), so signals do not drift.
   void passed(Interval interval, const Crossing& crossing);
+  // As passed(), at `time` of the period planned since the tick (for rollbackTo).
+  void passed(Interval interval, const Crossing& crossing, double time);
 
   // The references at the tick instant, before the plan of the period moved them: an abort
   // between ticks returns to them (README, abort).
   void markTick();
   void rollback();
+  // The references at `time` of the period planned since the tick: the passes after it undone.
+  void rollbackTo(double time);
   // `update` of SS (DD) moves the references with the value (a coordinate shift).
   void shift(Interval interval, double delta);
 
@@ -66,6 +71,12 @@ class IntervalSignals {
 
   std::array<IntervalSignal, 2> now_{};
   std::array<double, 2> tick_reference_{};
+  struct Pass {
+    double time = 0.0;
+    std::size_t index = 0;
+    double before = 0.0;  // the reference before the pass
+  };
+  std::vector<Pass> passes_;  // since the tick
 };
 
 }  // namespace engine

@@ -62,12 +62,25 @@ class ExecutingMotion {
 
   const Latch& latch() const { return latch_; }
   // The latch at the tick instant; an abort between ticks returns to it (README, abort).
-  void markTick() { tick_latch_ = latch_; }
+  void markTick() {
+    tick_latch_ = latch_;
+    starts_.clear();
+  }
   void rollback() { latch_ = tick_latch_; }
+  // A command started at `time` of the period planned since the tick (after start()).
+  void noteStart(double time) { starts_.push_back(LatchAt{time, latch_}); }
+  // The latch in force at `time` of that period: of the last command started by then.
+  void rollbackLatchTo(double time) {
+    latch_ = tick_latch_;
+    for (const LatchAt& s : starts_) {
+      if (s.time <= time) latch_ = s.latch;
+    }
+  }
   // `update` moves a reference with its value (a coordinate shift), now and at the tick.
   void shiftLatch(double Latch::*reference, double delta) {
     latch_.*reference += delta;
     tick_latch_.*reference += delta;
+    for (LatchAt& s : starts_) s.latch.*reference += delta;
   }
 
  private:
@@ -80,6 +93,11 @@ class ExecutingMotion {
   bool braking_ = false;
   Latch latch_;
   Latch tick_latch_;
+  struct LatchAt {
+    double time = 0.0;
+    Latch latch;
+  };
+  std::vector<LatchAt> starts_;  // since the tick (capacity kept: no allocation per tick)
 };
 
 }  // namespace engine

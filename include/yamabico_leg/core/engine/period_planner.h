@@ -28,11 +28,21 @@ class PeriodPlanner {
   // A cursor at the measured pose and time of the last tick; at most `signal_budget` signal
   // replies one by one in the period.
   explicit PeriodPlanner(EngineUnits& units, int signal_budget = kMaxEventsPerPeriod);
+  // A cursor at `time` and `pose` inside the period planned at the last tick (a request taken
+  // between ticks, doc/architecture.md "Velocity mode and stops").
+  PeriodPlanner(EngineUnits& units, double time, const PathState& pose,
+                int signal_budget = kMaxEventsPerPeriod);
 
   // Plans [time, time + period]: fills units.written with the wheel profile, moves the motion,
   // signals and profiler to the period's end and plans the replies of its events. Also sets
   // units.status to the tick instant's and marks the tick for an abort's rollback.
   void plan(double period);
+  // From the cursor to `end`: the rest of the period, appended to units.written.
+  void planTo(double end);
+  // A stop at the cursor (doc/contract.md 7.2): the executing command ABORTED and the waiting ones
+  // CANCELLED with `detail`, velocity mode ended, both wheels braked to rest together at
+  // stop_deceleration (synchronized whatever `transient`: the path keeps its curvature).
+  void stopHere(const std::string& detail);
   // Ends the executing command with a reply of `kind` and starts the next one (or idles). A
   // TERMINATED by a condition names it in `condition` (and the `and stop` miss in `stop_miss`).
   void finish(Reply::Kind kind, const std::string& detail,
@@ -49,6 +59,9 @@ class PeriodPlanner {
   // Processes everything that happens at the cursor's instant until nothing more does.
   void settle();
   void advance(double dt);
+  // The timeouts located at the cursor's instant (`due`: which), acted on in order.
+  void timeoutsHere(bool cmd_vel, bool brain);
+  void snapshot(Timeout kind);
   // Budget exhausted: the thresholds the piece just planned has passed, as one reply an interval.
   void coalesceSignals();
   std::string conditionDetail(const ArmedCondition& armed) const;

@@ -37,6 +37,15 @@ class ReplyLog {
   // Abort: drops the planned replies and returns the commands among them that were planned to
   // start but had not started by the last released reply ({id, tag}, in order).
   std::vector<std::pair<uint32_t, std::string>> dropPending();
+  // How many replies and notices have been planned so far; dropSince(mark) drops the pending
+  // ones planned since (an event undone: doc/architecture.md "Velocity mode and stops").
+  uint64_t mark() const { return planned_; }
+  void dropSince(uint64_t mark);
+
+  // A notice (a WARN the node logs) of an event planned at `time`: out when released, like a
+  // reply; dropped with the pending replies.
+  void planNotice(double time, std::string text);
+  std::vector<EngineNotice> takeNotices();
 
   // The executing command as far as the released replies tell (STARTED seen, no final reply).
   uint32_t announcedId() const { return announced_id_; }
@@ -53,7 +62,11 @@ class ReplyLog {
     Reply reply;
     bool has_sample = false;
     PathSample sample;
+    uint64_t seq = 0;
+    bool notice = false;  // reply.detail is a notice's text, reply.time its instant
   };
+  uint64_t planned_ = 0;
+  std::vector<EngineNotice> notices_;
 
   bool quiet_ = false;
   std::vector<Pending> pending_;
