@@ -141,11 +141,11 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
   u.log.post(std::move(accepted));
   result.success = true;
   result.ids.push_back(id);
-  // A motion command ends velocity mode; it starts at the next tick (doc/contract.md 7.1).
-  if (u.safety.velocity()) {
-    u.safety.endVelocity();
-    undoTimeout(engine::Timeout::kCmdVel, request_time_);
-  }
+  // A motion command ends velocity mode; it starts at the next tick (doc/contract.md 7.1). A
+  // cmd_vel timeout planned after the request's instant (velocity mode already ended at the
+  // period's end) does not happen.
+  u.safety.endVelocity();
+  undoTimeout(engine::Timeout::kCmdVel, request_time_);
   return result;
 }
 

@@ -214,7 +214,8 @@ TEST_F(VelocityAndStopTest, MotionCommandEndsVelocityModeAndStartsAtTheNextTick)
   EXPECT_EQ(status().mode, LegMode::kSequence);
   tickTo(1.5);
   EXPECT_NEAR(status().vr, 0.1, kTight);
-  EXPECT_TRUE(notices_.empty()) << "the cmd_vel timeout was undone";
+  EXPECT_TRUE(notices_.empty()) << "the cmd_vel timeout was undone; first notice at "
+                                << (notices_.empty() ? 0.0 : notices_[0].time);
 }
 
 // A NaN field: ignored (targets unchanged), an ERROR reply naming it; the timeout still runs
@@ -304,7 +305,7 @@ TEST_F(VelocityAndStopTest, StopDecelerationNeverBelowAcceleration) {
   engine_->stop(1.5);
   tickTo(1.9);
   EXPECT_NEAR(status().vr, 0.5 - 0.5 * 0.4, kTight);
-  tickTo(2.5);
+  tickTo(2.51);  // rest at 1.5 + 0.5 / 0.5 = 2.5
   EXPECT_EQ(status().vr, 0.0);
 }
 
@@ -343,8 +344,9 @@ TEST_F(VelocityAndStopTest, EmergencyStopLocksUntilReleased) {
   EXPECT_EQ(status().mode, LegMode::kSequence);
 }
 
-// 7.2 brain watchdog 0.305 s: the last client input at 0 (the command); moving, so at 0.305 the
-// stop (ABORTED detail brain_timeout): 0.5 * 0.305 = 0.1525 m/s then, rest 0.1525 s later.
+// 7.2 brain watchdog 0.305 s: the last client input at 0 (the command, which starts at the next
+// tick, 0.01 s); moving, so at 0.305 the stop (ABORTED detail brain_timeout): 0.5 * 0.295 =
+// 0.1475 m/s then, braking at 1 m/s^2: rest 0.1475 s later (0.4525 s).
 TEST_F(VelocityAndStopTest, BrainTimeoutStopsAMovingLeg) {
   params_.brain_timeout = 0.305;
   build();
@@ -355,9 +357,10 @@ TEST_F(VelocityAndStopTest, BrainTimeoutStopsAMovingLeg) {
   ASSERT_EQ(aborted.size(), 1u);
   EXPECT_EQ(aborted[0].detail, "brain_timeout");
   EXPECT_NEAR(aborted[0].time, 0.305, kTight);
-  EXPECT_NEAR(status().vr, 0.1525 - 1.0 * 0.005, kTight);
+  EXPECT_NEAR(aborted[0].status.vr, 0.1475, kTight);
+  EXPECT_NEAR(status().vr, 0.1475 - 1.0 * 0.005, kTight);
   tickTo(0.45);
-  EXPECT_NEAR(status().vr, 0.1525 - 1.0 * 0.145, kTight);
+  EXPECT_NEAR(status().vr, 0.1475 - 1.0 * 0.145, kTight);
   tickTo(0.46);
   EXPECT_EQ(status().vr, 0.0);
   ASSERT_EQ(notices_.size(), 1u);

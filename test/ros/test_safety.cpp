@@ -297,13 +297,17 @@ int main(int argc, char** argv) {
     static Stamps s;
     stamps = &s;
     ros::NodeHandle nh;
-    odom_sub = nh.subscribe<nav_msgs::Odometry>("a/odom", 10000, [](const auto& msg) {
-      stamps->add("odom " + msg->child_frame_id, msg->header.stamp);
-      std::lock_guard<std::mutex> lock(stamps->mutex);
-      ++stamps->odom_count;
-    });
-    tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 10000, [](const auto& msg) {
-      for (const auto& t : msg->transforms) stamps->add("tf " + t.child_frame_id, t.header.stamp);
-    });
+    const boost::function<void(const nav_msgs::Odometry::ConstPtr&)> on_odom =
+        [](const nav_msgs::Odometry::ConstPtr& msg) {
+          stamps->add("odom " + msg->child_frame_id, msg->header.stamp);
+          std::lock_guard<std::mutex> lock(stamps->mutex);
+          ++stamps->odom_count;
+        };
+    const boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)> on_tf =
+        [](const tf2_msgs::TFMessage::ConstPtr& msg) {
+          for (const auto& t : msg->transforms) stamps->add("tf " + t.child_frame_id, t.header.stamp);
+        };
+    odom_sub = nh.subscribe<nav_msgs::Odometry>("a/odom", 10000, on_odom);
+    tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 10000, on_tf);
   });
 }

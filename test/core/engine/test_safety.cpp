@@ -18,7 +18,7 @@ TEST(Safety, VelocityTargetsByHand) {
   EXPECT_DOUBLE_EQ(t.right, 0.29);
   EXPECT_DOUBLE_EQ(t.left, 0.11);
   EXPECT_FALSE(t.limited);
-  t = velocityTargets(0.0, -2.0, p);  // spin right: 0.36 and -0.36... rts = -0.36
+  t = velocityTargets(0.0, -2.0, p);  // turning right on the spot: rts = -0.36, lts = 0.36
   EXPECT_DOUBLE_EQ(t.right, -0.36);
   EXPECT_DOUBLE_EQ(t.left, 0.36);
   // 1 + 0.18 * 2 = 1.36 > max_wheel_speed 1: both scaled by 1 / 1.36.
