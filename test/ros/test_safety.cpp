@@ -106,13 +106,17 @@ TEST_F(Safety, TwistStreamThenSilenceStopsAtTheTimeout) {
   ASSERT_GT(all.size(), 100u);
   int ramp_pairs = 0, brake_pairs = 0;
   for (std::size_t i = 1; i < all.size(); ++i) {
-    const double dv = all[i].vr - all[i - 1].vr, dt = stamp(all[i]) - stamp(all[i - 1]);
+    // The difference of the stamps in integer nanoseconds (a double of ~1.8e9 s rounds to 2e-7 s).
+    const double dv = all[i].vr - all[i - 1].vr;
+    const double dt = (all[i].header.stamp - all[i - 1].header.stamp).toSec();
     EXPECT_NEAR(all[i].vr, all[i].vl, 1e-9) << "straight";
     if (all[i - 1].vr > 0.0 && all[i].vr > all[i - 1].vr && all[i].vr < 0.3) {
       EXPECT_NEAR(dv / dt, kA, 1e-6) << "ramp at " << stamp(all[i]);
       ++ramp_pairs;
     }
-    if (all[i].vr > 0.0 && all[i].vr < all[i - 1].vr) {
+    // Both inside the deceleration (the pair around the deadline spans its instant: the deadline
+    // falls inside a period).
+    if (all[i].vr > 0.0 && all[i].vr < all[i - 1].vr && all[i - 1].vr < 0.3 - 1e-9) {
       EXPECT_NEAR(dv / dt, -kA, 1e-6) << "deceleration at " << stamp(all[i]);
       ++brake_pairs;
     }
