@@ -235,8 +235,7 @@ double LegEngine::requestTime(double time) const {
   return std::min(std::max(time, u.measured.time), end);
 }
 
-PathState LegEngine::rewindTo(double time,
-                              std::vector<std::pair<uint32_t, std::string>>* started) {
+PathState LegEngine::rewindTo(double time, std::vector<std::pair<uint32_t, std::string>>* started) {
   EngineUnits& u = *units_;
   u.log.release(time + kSameInstant);
   *started = u.log.dropPending();
@@ -255,7 +254,8 @@ PathState LegEngine::rewindTo(double time,
       const double dt = std::min(segment.duration, time - segment.start);
       if (dt <= 0.0) break;
       WheelSpeedPiece piece;
-      piece.right = SpeedPolynomial{segment.right_velocity * r, segment.right_acceleration * r, 0.0};
+      piece.right =
+          SpeedPolynomial{segment.right_velocity * r, segment.right_acceleration * r, 0.0};
       piece.left = SpeedPolynomial{segment.left_velocity * r, segment.left_acceleration * r, 0.0};
       pose = advancePath(pose, piece, u.parameters.tread, dt);
       vr = (segment.right_velocity + segment.right_acceleration * dt) * r;

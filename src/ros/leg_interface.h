@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/Twist.h>
 #include <ros/node_handle.h>
 #include <ros/service_server.h>
 #include <ros/subscriber.h>
-#include <geometry_msgs/Twist.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/String.h>

@@ -160,8 +160,8 @@ TEST_F(Safety, TwistPreemptsTheSequence) {
   const Reply cancelled = leg.reply(r.ids[1], Reply::CANCELLED);
   EXPECT_EQ(cancelled.detail, "cmd_vel");
   EXPECT_TRUE(leg.repliesAbout(r.ids[1]).size() == 2u) << "ACCEPTED and CANCELLED only";
-  ASSERT_TRUE(leg.waitForStatus([](const LegStatus& s) { return s.mode == LegStatus::VELOCITY; },
-                                2.0));
+  ASSERT_TRUE(
+      leg.waitForStatus([](const LegStatus& s) { return s.mode == LegStatus::VELOCITY; }, 2.0));
   ASSERT_TRUE(leg.waitForRest(10.0));
 }
 
@@ -309,7 +309,8 @@ int main(int argc, char** argv) {
         };
     const boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)> on_tf =
         [](const tf2_msgs::TFMessage::ConstPtr& msg) {
-          for (const auto& t : msg->transforms) stamps->add("tf " + t.child_frame_id, t.header.stamp);
+          for (const auto& t : msg->transforms)
+            stamps->add("tf " + t.child_frame_id, t.header.stamp);
         };
     odom_sub = nh.subscribe<nav_msgs::Odometry>("a/odom", 10000, on_odom);
     tf_sub = nh.subscribe<tf2_msgs::TFMessage>("/tf", 10000, on_tf);

@@ -11,11 +11,11 @@
 #include <string_view>
 #include <vector>
 
+#include "yamabico_leg/core/engine/safety.h"
 #include "yamabico_leg/core/leg_parameters.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 #include "yamabico_leg/core/reply.h"
-#include "yamabico_leg/core/engine/safety.h"
 #include "yamabico_leg/core/wheel_interface.h"
 
 namespace yamabico_leg {
@@ -48,9 +48,9 @@ struct TwistResult {
     kRejected,       // a non-finite field: an ERROR reply naming it, the targets unchanged
   };
   Outcome outcome = Outcome::kApplied;
-  std::string message;                       // kRejected: the error
-  std::vector<std::string> ignored_fields;   // non-zero fields other than linear.x, angular.z
-  bool limited = false;                      // the wheel targets were scaled to max_wheel_speed
+  std::string message;                      // kRejected: the error
+  std::vector<std::string> ignored_fields;  // non-zero fields other than linear.x, angular.z
+  bool limited = false;                     // the wheel targets were scaled to max_wheel_speed
 };
 
 // A point of a travelled or predicted path.

@@ -228,7 +228,8 @@ void PeriodPlanner::planTo(double end) {
     if (brake) te = std::min(te, *brake);
     // The timeouts of doc/contract.md 7.1 and 7.2 are instants known in advance. Whether the leg
     // moves only changes at an event, so it is decided at the piece's start.
-    const double cmd_vel_at = std::max(0.0, units_.safety.cmdVelDeadline(units_.parameters) - time_);
+    const double cmd_vel_at =
+        std::max(0.0, units_.safety.cmdVelDeadline(units_.parameters) - time_);
     const double brain_at =
         moving(units_.profiler)
             ? std::max(0.0, units_.safety.brainDeadline(units_.parameters) - time_)
@@ -270,8 +271,8 @@ void PeriodPlanner::planTo(double end) {
     if (time_ <= tick_time + kSameInstant) {
       units_.status.command_id = motion.id();
       units_.status.queued = static_cast<uint32_t>(units_.fifo.waiting());
-      units_.status.mode = units_.safety.mode(motion.executing() || !units_.fifo.empty(),
-                                              units_.profiler);
+      units_.status.mode =
+          units_.safety.mode(motion.executing() || !units_.fifo.empty(), units_.profiler);
     }
   }
 }

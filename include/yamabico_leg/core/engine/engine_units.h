@@ -38,8 +38,17 @@ struct TimeoutSnapshot {
   TimeoutSnapshot(Timeout k, double t, const PathState& p, const TransientProfiler& pr,
                   const ExecutingMotion& m, const CommandFifo& f, const IntervalSignals& si,
                   const Safety& sa, std::size_t w, uint64_t mark, uint32_t id)
-      : kind(k), time(t), pose(p), profiler(pr), motion(m), fifo(f), signals(si), safety(sa),
-        written(w), log_mark(mark), next_id(id) {}
+      : kind(k),
+        time(t),
+        pose(p),
+        profiler(pr),
+        motion(m),
+        fifo(f),
+        signals(si),
+        safety(sa),
+        written(w),
+        log_mark(mark),
+        next_id(id) {}
   Timeout kind;
   double time;
   PathState pose;
@@ -77,7 +86,7 @@ struct EngineUnits {
   ControlCommands controls;
   Safety safety;
   std::vector<TimeoutSnapshot> timeouts;  // acted on in the period planned at the last tick
-  uint32_t next_id = 1;  // of the next accepted motion command
+  uint32_t next_id = 1;                   // of the next accepted motion command
   Measurement measured;
   LegVariables status;                // at the last tick, with `update`s applied since
   std::vector<WheelSegment> written;  // joint-unit profile written for the current period
