@@ -233,7 +233,12 @@ std::string ControlLoop::OnLoop::takeLoopStatistics() {
 
 core::TwistResult ControlLoop::OnLoop::velocity(const core::Twist& twist) {
   loop_.prediction_.markStale();
-  return loop_.engine_->velocity(twist, loop_.clock_->lateness(0.0));
+  core::TwistResult result = loop_.engine_->velocity(twist, loop_.clock_->lateness(0.0));
+  if (result.outcome == core::TwistResult::Outcome::kApplied ||
+      result.outcome == core::TwistResult::Outcome::kPreempted) {
+    loop_.brain_timed_out_ = false;  // the brain is back
+  }
+  return result;
 }
 
 core::ExecuteResult ControlLoop::OnLoop::stop() {
@@ -328,8 +333,7 @@ void ControlLoop::tick(double t) {
   if (rates_.path.due(t, period_)) pending_.path_time = t;
   const auto now = SteadyClock::now();
   if (diagnostics_.due(now)) {
-    const core::LegVariables& status = engine_->status();
-    pending_.diagnostics = diagnostics_.take(now, t, status.command_id, status.queued);
+    pending_.diagnostics = diagnostics_.take(now, t, engine_->status(), brain_timed_out_);
   }
   handOff();
   output_->flush();
@@ -377,8 +381,10 @@ void ControlLoop::updatePrediction(double t) {
 void ControlLoop::takeReplies() {
   for (const core::EngineNotice& notice : engine_->takeNotices()) {
     ROS_WARN("leg_node: %s (t = %.3f s)", notice.text.c_str(), notice.time);
+    if (notice.kind == core::EngineNotice::Kind::kBrainTimeout) brain_timed_out_ = true;
   }
   for (core::Reply& reply : engine_->takeReplies()) {
+    if (reply.kind == core::Reply::Kind::kAccepted) brain_timed_out_ = false;  // a new command
     if (changesQueue(reply.kind)) prediction_.markStale();
     pending_.replies.push_back(std::move(reply));
   }

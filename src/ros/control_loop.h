@@ -140,6 +140,7 @@ class ControlLoop {
   LoopTiming timing_;  // lateness and duration of every tick
   bool timing_reset_ = false;
   DiagnosticsWindow diagnostics_;  // /diagnostics, once a second
+  bool brain_timed_out_ = false;   // a brain timeout stopped the leg; no command since
 
   RequestQueue requests_;  // any thread -> control thread
   std::atomic<bool> running_{false};

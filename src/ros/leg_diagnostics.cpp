@@ -128,7 +128,8 @@ bool DiagnosticsWindow::due(Clock::time_point now) const {
 }
 
 DiagnosticsSnapshot DiagnosticsWindow::take(Clock::time_point now, double engine_time,
-                                            uint32_t executing_id, uint32_t queued) {
+                                            const core::LegVariables& status,
+                                            bool brain_timed_out) {
   DiagnosticsSnapshot s = base_;
   s.wall_seconds = std::chrono::duration<double>(now - wall_start_).count();
   s.engine_seconds = engine_time - engine_start_;
@@ -139,8 +140,11 @@ DiagnosticsSnapshot DiagnosticsWindow::take(Clock::time_point now, double engine
   s.driver_fault = fault_;
   s.driver_faults = faults_;
   s.last_driver_fault = last_fault_;
-  s.executing_id = executing_id;
-  s.queued = queued;
+  s.executing_id = status.command_id;
+  s.queued = status.queued;
+  s.emergency_stop = status.emergency_stop;
+  s.brain_timed_out = brain_timed_out;
+  s.mode = core::legModeName(status.mode);
   s.odom_samples = odom_samples_;
   ticks_ = skipped_ = odom_samples_ = faults_ = 0;
   lateness_.clear();

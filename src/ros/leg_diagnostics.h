@@ -19,6 +19,7 @@
 #include <ros/node_handle.h>
 
 #include "loop_timing.h"
+#include "yamabico_leg/core/leg_variables.h"
 
 namespace diagnostic_updater {
 class Updater;
@@ -77,9 +78,10 @@ class DiagnosticsWindow {
   void driver(const std::optional<std::string>& fault);
 
   bool due(Clock::time_point now) const;
-  // The snapshot of the window that ends now; the next one starts.
-  DiagnosticsSnapshot take(Clock::time_point now, double engine_time, uint32_t executing_id,
-                           uint32_t queued);
+  // The snapshot of the window that ends now, with the leg's `status` (queue, mode, emergency
+  // stop) and whether a brain timeout stopped it since the last command; the next one starts.
+  DiagnosticsSnapshot take(Clock::time_point now, double engine_time,
+                           const core::LegVariables& status, bool brain_timed_out);
 
  private:
   DiagnosticsSnapshot base_;

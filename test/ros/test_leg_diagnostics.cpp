@@ -114,7 +114,13 @@ TEST(DiagnosticsWindow, CountsOneWindowThenStartsAgain) {
   window.odometry();
   window.driver(std::string("read: x"));
   window.driver(std::nullopt);
-  const DiagnosticsSnapshot s = window.take(t0 + std::chrono::milliseconds(1500), 5.5, 3, 1);
+  core::LegVariables status;
+  status.command_id = 3;
+  status.queued = 1;
+  status.mode = core::LegMode::kLocked;
+  status.emergency_stop = true;
+  const DiagnosticsSnapshot s =
+      window.take(t0 + std::chrono::milliseconds(1500), 5.5, status, true);
   EXPECT_DOUBLE_EQ(s.wall_seconds, 1.5);
   EXPECT_DOUBLE_EQ(s.engine_seconds, 0.5);
   EXPECT_EQ(s.ticks, 10u);
@@ -127,7 +133,11 @@ TEST(DiagnosticsWindow, CountsOneWindowThenStartsAgain) {
   EXPECT_EQ(s.executing_id, 3u);
   EXPECT_EQ(s.queued, 1u);
   EXPECT_EQ(s.capacity, 10u);  // from the base
-  const DiagnosticsSnapshot next = window.take(t0 + std::chrono::milliseconds(2500), 6.5, 0, 0);
+  EXPECT_EQ(s.mode, "LOCKED");
+  EXPECT_TRUE(s.emergency_stop);
+  EXPECT_TRUE(s.brain_timed_out);
+  const DiagnosticsSnapshot next =
+      window.take(t0 + std::chrono::milliseconds(2500), 6.5, core::LegVariables(), false);
   EXPECT_EQ(next.ticks, 0u);
   EXPECT_EQ(next.skipped, 0u);
   EXPECT_EQ(next.late_ticks, 0u);

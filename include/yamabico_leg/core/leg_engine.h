@@ -34,7 +34,9 @@ struct ExecuteResult {
 
 // Something the node logs as a WARN (the cmd_vel timeout, the brain timeout), at its instant.
 struct EngineNotice {
+  enum class Kind { kCmdVelTimeout, kBrainTimeout };
   double time = 0.0;
+  Kind kind = Kind::kCmdVelTimeout;
   std::string text;
 };
 

@@ -13,9 +13,10 @@ void ReplyLog::plan(Reply reply) {
   pending_.push_back(std::move(p));
 }
 
-void ReplyLog::planNotice(double time, std::string text) {
+void ReplyLog::planNotice(double time, EngineNotice::Kind kind, std::string text) {
   if (quiet_) return;
   Pending p;
+  p.notice_kind = kind;
   p.reply.time = time;
   p.reply.detail = std::move(text);
   p.seq = planned_++;
@@ -46,7 +47,7 @@ void ReplyLog::release(double upto) {
   for (std::size_t i = 0; i < pending_.size(); ++i) {
     Pending& p = pending_[i];
     if (p.reply.time <= upto && p.notice) {
-      notices_.push_back(EngineNotice{p.reply.time, std::move(p.reply.detail)});
+      notices_.push_back(EngineNotice{p.reply.time, p.notice_kind, std::move(p.reply.detail)});
     } else if (p.reply.time <= upto) {
       if (p.reply.kind == Reply::Kind::kStarted) {
         announced_id_ = p.reply.command_id;

@@ -44,7 +44,7 @@ class ReplyLog {
 
   // A notice (a WARN the node logs) of an event planned at `time`: out when released, like a
   // reply; dropped with the pending replies.
-  void planNotice(double time, std::string text);
+  void planNotice(double time, EngineNotice::Kind kind, std::string text);
   std::vector<EngineNotice> takeNotices();
 
   // The executing command as far as the released replies tell (STARTED seen, no final reply).
@@ -64,6 +64,7 @@ class ReplyLog {
     PathSample sample;
     uint64_t seq = 0;
     bool notice = false;  // reply.detail is a notice's text, reply.time its instant
+    EngineNotice::Kind notice_kind = EngineNotice::Kind::kCmdVelTimeout;
   };
   uint64_t planned_ = 0;
   std::vector<EngineNotice> notices_;
