@@ -255,8 +255,12 @@ if(CATKIN_ENABLE_TESTING)
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
   target_link_libraries(test_node_units yamabico_leg_ros)
+  # DriverTap's checks of the readings of any plugin, against a fake WheelDriver (no master).
+  yamabico_require_test_files(test/ros/test_driver_tap.cpp)
+  catkin_add_gtest(test_driver_tap test/ros/test_driver_tap.cpp)
+  target_link_libraries(test_driver_tap yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver fast_clock)
+          joint_topic_driver joint_state_faults fast_clock)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)

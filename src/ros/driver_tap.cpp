@@ -1,14 +1,58 @@
 #include "driver_tap.h"
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
 namespace yamabico_leg {
+namespace {
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+// Empty when `reading` may go to the engine after `previous` (if any), else why not
+// (doc/contract.md 8, "Wheel readings").
+std::string refusal(const core::WheelReading& reading, const core::WheelReading* previous) {
+  const std::pair<const char*, double> fields[] = {
+      {"time", reading.time},
+      {"left angle", reading.left_angle},
+      {"right angle", reading.right_angle},
+      {"left velocity", reading.left_velocity},
+      {"right velocity", reading.right_velocity},
+  };
+  for (const auto& [name, value] : fields) {
+    if (!std::isfinite(value))
+      return std::string("wheel reading not finite: ") + name + " = " + number(value);
+  }
+  if (previous && reading.time < previous->time) {
+    return "wheel reading at " + number(reading.time) + " s is earlier than the previous one at " +
+           number(previous->time) + " s";
+  }
+  return "";
+}
+
+}  // namespace
 
 bool DriverTap::read(double time, core::WheelReading* reading, std::string* error) {
-  if (!driver_->read(time, reading, error)) {
+  // The driver fills a reading of our own: a refused one never reaches the caller.
+  core::WheelReading fresh;
+  if (!driver_->read(time, &fresh, error)) {
     fault_ = "read: " + *error;
     return false;
   }
+  const std::string refused = refusal(fresh, has_reading_ ? &last_reading_ : nullptr);
+  if (!refused.empty()) {
+    *error = refused;
+    fault_ = "read: " + refused;
+    return false;
+  }
   has_reading_ = true;
-  last_reading_ = *reading;
+  last_reading_ = fresh;
+  *reading = fresh;
   return true;
 }
 

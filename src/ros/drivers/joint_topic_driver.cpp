@@ -9,8 +9,13 @@
 // Without velocities in the JointState, the velocity is the difference of successive positions.
 // The angles read are those of the last JointState carried forward to the read instant at its
 // velocity (from its header stamp, or its arrival when the stamp is zero).
+// Faults (doc/contract.md 8, "Wheel readings"): a JointState whose position or velocity of one of
+// our joints is not finite, or whose stamp is older than the last accepted one of that joint, is
+// not used; the next read fails, naming the joint and the value (or the two stamps), and so does
+// every read while the newest JointState of that joint is bad: a good one ends the fault.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 
 #include <ros/ros.h>
@@ -62,6 +67,13 @@ class JointTopicDriver : public WheelDriver {
   bool read(double time, core::WheelReading* reading, std::string* error) override {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
+    for (Wheel* wheel : {&left_, &right_}) {
+      if (!wheel->fault.empty()) {
+        *error = wheel->fault;
+        if (!wheel->newest_refused) wheel->fault.clear();  // reported once, then over
+        return false;
+      }
+    }
     for (const Wheel* wheel : {&left_, &right_}) {
       if (!wheel->received) {
         *error = "JointTopicDriver: no JointState for joint '" + wheel->name + "' yet on " +
@@ -111,7 +123,39 @@ class JointTopicDriver : public WheelDriver {
     ros::Time stamp;    // its header stamp (receipt when zero)
     double position = 0.0;
     double velocity = 0.0;
+    // Why a JointState of this joint was refused: kept until a read has failed with it, and
+    // while the newest one is refused (so that a single bad message is never lost between reads).
+    std::string fault;
+    bool newest_refused = false;
   };
+
+  static std::string text(double value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", value);
+    return buffer;
+  }
+  static std::string text(const ros::Time& stamp) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%u.%09u", stamp.sec, stamp.nsec);
+    return buffer;
+  }
+
+  // Empty when the values of joint `i` in `msg` may be used, else the fault (the caller holds
+  // the lock).
+  std::string refusal(const Wheel& wheel, const sensor_msgs::JointState& msg, std::size_t i,
+                      const ros::Time& stamp) const {
+    const std::string joint = "JointTopicDriver: joint '" + wheel.name + "' ";
+    const std::string where = " in the JointState on " + subscriber_.getTopic();
+    if (!std::isfinite(msg.position[i]))
+      return joint + "position is " + text(msg.position[i]) + where;
+    if (i < msg.velocity.size() && !std::isfinite(msg.velocity[i]))
+      return joint + "velocity is " + text(msg.velocity[i]) + where;
+    if (wheel.received && stamp < wheel.stamp) {
+      return joint + "JointState stamp " + text(stamp) + " is older than the previous one " +
+             text(wheel.stamp) + " (" + text((wheel.stamp - stamp).toSec()) + " s back)" + where;
+    }
+    return "";
+  }
 
   void jointStates(const sensor_msgs::JointState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -122,6 +166,13 @@ class JointTopicDriver : public WheelDriver {
                                                    : nullptr;
       if (!wheel || i >= msg->position.size()) continue;
       const ros::Time stamp = msg->header.stamp.isZero() ? now : msg->header.stamp;
+      const std::string refused = refusal(*wheel, *msg, i, stamp);
+      wheel->newest_refused = !refused.empty();
+      if (wheel->newest_refused) {
+        // The last good values stay; the reads fail (the control loop logs it).
+        wheel->fault = refused;
+        continue;
+      }
       if (i < msg->velocity.size()) {
         wheel->velocity = msg->velocity[i];
       } else if (wheel->received && stamp > wheel->stamp) {
