@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "driver_tap.h"
+#include "yamabico_leg/core/ideal_encoders.h"
 #include "yamabico_leg/core/leg_engine.h"
 
 namespace yamabico_leg {
@@ -19,15 +20,14 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Reads the readings queued by the test in order; with none queued, an ideal base: each wheel
-// turns at the last written set-point, reported at the time asked.
+// Reads the readings queued by the test in order; with none queued, an ideal base that follows
+// the written profile exactly (the core's IdealEncoders).
 class FakeDriver : public WheelDriver {
  public:
   bool init(ros::NodeHandle&, ros::NodeHandle&, const core::LegParameters&, std::string*) override {
     return true;
   }
   bool read(double time, core::WheelReading* reading, std::string* error) override {
-    ++reads;
     if (!failure.empty()) {
       *error = failure;
       return false;
@@ -37,14 +37,7 @@ class FakeDriver : public WheelDriver {
       queued.pop_front();
       return true;
     }
-    if (started_) {
-      ideal_.left_angle += ideal_.left_velocity * (time - ideal_.time);
-      ideal_.right_angle += ideal_.right_velocity * (time - ideal_.time);
-    }
-    started_ = true;
-    ideal_.time = time;
-    *reading = ideal_;
-    return true;
+    return ideal_.read(time, reading, error);
   }
   bool write(const core::WheelCommand& command, std::string* error) override {
     writes.push_back(command);
@@ -52,27 +45,23 @@ class FakeDriver : public WheelDriver {
       *error = write_failure;
       return false;
     }
-    ideal_.left_velocity = command.left_velocity;
-    ideal_.right_velocity = command.right_velocity;
-    return true;
+    return ideal_.write(command, error);
   }
-  // The reading the ideal base would report next at `time` (not consumed).
+  // The reading the ideal base would report at `time` (not consumed).
   core::WheelReading idealAt(double time) const {
-    core::WheelReading r = ideal_;
-    r.left_angle += r.left_velocity * (time - r.time);
-    r.right_angle += r.right_velocity * (time - r.time);
-    r.time = time;
+    core::IdealEncoders copy = ideal_;
+    core::WheelReading r;
+    std::string error;
+    copy.read(time, &r, &error);
     return r;
   }
 
   std::deque<core::WheelReading> queued;
   std::string failure, write_failure;
   std::vector<core::WheelCommand> writes;
-  int reads = 0;
 
  private:
-  bool started_ = false;
-  core::WheelReading ideal_;
+  core::IdealEncoders ideal_;
 };
 
 core::WheelReading readingAt(double time, double left, double right, double vl, double vr) {
