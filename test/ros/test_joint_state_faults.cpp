@@ -187,10 +187,13 @@ std::string abortByBadJointStates(const std::function<void()>& inject) {
 
 // The leg serves again once the joint states are good.
 void expectServing() {
-  const auto r = leg->execute("gostraight in 0.1 until SSO = 0.02 and stop");
+  const auto r =
+      leg->execute("gostraight in 0.1 until SSO = 0.02; gostraight in 0 until speed = 0");
   ASSERT_TRUE(r.success) << r.message;
   ASSERT_TRUE(leg->waitForFinal(r.ids, 20.0));
+  // Located exactly on the leg's own odometry.
   EXPECT_NEAR(leg->reply(r.ids[0], Reply::TERMINATED).status.sso, 0.02, 1e-9);
+  EXPECT_EQ(leg->reply(r.ids[1], Reply::TERMINATED).command_id, r.ids[1]);
   expectOneFinalReplyEach(r.ids);
   EXPECT_TRUE(leg->waitForRest(10.0));
 }

@@ -70,7 +70,8 @@ class JointTopicDriver : public WheelDriver {
     for (Wheel* wheel : {&left_, &right_}) {
       if (!wheel->fault.empty()) {
         *error = wheel->fault;
-        if (!wheel->newest_refused) wheel->fault.clear();  // reported once, then over
+        wheel->fault_reported = true;
+        if (!wheel->newest_refused) wheel->fault.clear();  // a good one came since: over
         return false;
       }
     }
@@ -127,6 +128,7 @@ class JointTopicDriver : public WheelDriver {
     // while the newest one is refused (so that a single bad message is never lost between reads).
     std::string fault;
     bool newest_refused = false;
+    bool fault_reported = false;  // a read has failed with `fault`
   };
 
   static std::string text(double value) {
@@ -137,6 +139,11 @@ class JointTopicDriver : public WheelDriver {
   static std::string text(const ros::Time& stamp) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%u.%09u", stamp.sec, stamp.nsec);
+    return buffer;
+  }
+  static std::string text(const ros::Duration& duration) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.9f", duration.toSec());
     return buffer;
   }
 
@@ -152,7 +159,7 @@ class JointTopicDriver : public WheelDriver {
       return joint + "velocity is " + text(msg.velocity[i]) + where;
     if (wheel.received && stamp < wheel.stamp) {
       return joint + "JointState stamp " + text(stamp) + " is older than the previous one " +
-             text(wheel.stamp) + " (" + text((wheel.stamp - stamp).toSec()) + " s back)" + where;
+             text(wheel.stamp) + " (" + text(wheel.stamp - stamp) + " s back)" + where;
     }
     return "";
   }
@@ -171,8 +178,10 @@ class JointTopicDriver : public WheelDriver {
       if (wheel->newest_refused) {
         // The last good values stay; the reads fail (the control loop logs it).
         wheel->fault = refused;
+        wheel->fault_reported = false;
         continue;
       }
+      if (wheel->fault_reported) wheel->fault.clear();
       if (i < msg->velocity.size()) {
         wheel->velocity = msg->velocity[i];
       } else if (wheel->received && stamp > wheel->stamp) {
