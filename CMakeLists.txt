@@ -256,7 +256,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_node_units test/ros/test_node_units.cpp)
   target_link_libraries(test_node_units yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver fast_clock)
+          joint_topic_driver fast_clock clock_jumps control_gap)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)

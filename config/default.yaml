@@ -38,6 +38,7 @@ prediction_min_interval: 0.2      # s of robot time between two predictions at m
 drive_clock: false                # with /use_sim_time: the node publishes /clock itself
 realtime_factor: 1.0              # simulated seconds per wall second when driving /clock
 request_timeout: 2.0              # s, how long a service waits for the control loop
+max_control_gap: 0.5              # s, a longer gap between two ticks while moving stops the leg
 pose_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]   # x y z roll pitch yaw
 twist_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]  # of odom
 
@@ -51,6 +52,7 @@ simulator:
   slip_noise: 0.0           # fraction in [0, 0.5]: std. dev. of each wheel's slip per read; 0: none
   seed: 1                   # integer, seed of the slip noise generator
   fault_after: -1.0         # s, every encoder read after this instant fails (tests); -1: never
+  command_timeout: 0.5      # s, the base's watchdog: wheels stop this long after the last write
 
 # --- Options of the yamabico_leg/JointTopicDriver driver (topics relative to the node's namespace)
 joint_topic_driver:

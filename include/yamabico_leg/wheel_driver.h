@@ -3,7 +3,9 @@
 // ~driver, calls init() once, then read() and write() from its control thread only.
 //
 // Times handed to read() are "engine seconds": seconds after timeOrigin(), the ROS time at which
-// the node's control loop started (wall time, or simulated time with use_sim_time).
+// the node's control loop started (wall time, or simulated time with use_sim_time). Engine time
+// never goes back: when ROS time jumps back the node moves the origin (README, "Time, threads
+// and faults"), so the origin is a signed offset from ROS time 0.
 #pragma once
 
 #include <string>
@@ -36,19 +38,31 @@ class WheelDriver : public core::WheelInterface {
   // not, so that robot_state_publisher does not get two sources).
   virtual bool providesJointStates() const { return false; }
 
-  // The ROS time of engine time 0 (set by the node before init()).
-  void setTimeOrigin(const ros::Time& origin) { time_origin_ = origin; }
-  const ros::Time& timeOrigin() const { return time_origin_; }
-  ros::Time toRosTime(double engine_time) const {
-    return time_origin_ + ros::Duration(engine_time);
+  // The ROS time of engine time 0, as a signed offset from ROS time 0 (set by the node before
+  // init(), and again after a jump back of ROS time).
+  void setTimeOrigin(const ros::Duration& origin) { time_origin_ = origin; }
+  void setTimeOrigin(const ros::Time& origin) {
+    time_origin_ =
+        ros::Duration(static_cast<int32_t>(origin.sec), static_cast<int32_t>(origin.nsec));
   }
-  double toEngineTime(const ros::Time& time) const { return (time - time_origin_).toSec(); }
+  const ros::Duration& timeOrigin() const { return time_origin_; }
+  // ROS time 0 for an instant before it.
+  ros::Time toRosTime(double engine_time) const {
+    const ros::Duration since_zero = time_origin_ + ros::Duration(engine_time);
+    if (since_zero < ros::Duration(0.0)) return ros::Time(0, 0);
+    return ros::Time(static_cast<uint32_t>(since_zero.sec), static_cast<uint32_t>(since_zero.nsec));
+  }
+  double toEngineTime(const ros::Time& time) const {
+    return (ros::Duration(static_cast<int32_t>(time.sec), static_cast<int32_t>(time.nsec)) -
+            time_origin_)
+        .toSec();
+  }
 
  protected:
   WheelDriver() = default;
 
  private:
-  ros::Time time_origin_;
+  ros::Duration time_origin_;
 };
 
 }  // namespace yamabico_leg

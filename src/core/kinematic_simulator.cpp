@@ -262,6 +262,7 @@ std::string SimulatorOptions::validate() const {
   if (problem.empty()) problem = checkBound("left_radius_error", left_radius_error, -1.0, false);
   if (problem.empty()) problem = checkBound("right_radius_error", right_radius_error, -1.0, false);
   if (problem.empty()) problem = checkBound("slip_noise", slip_noise, 0.0, true);
+  if (problem.empty()) problem = checkBound("command_timeout", command_timeout, 0.0, true);
   return problem;
 }
 
@@ -315,10 +316,10 @@ bool KinematicSimulator::write(const WheelCommand& command, std::string* error) 
                   " has a negative duration, got " + number(segment.duration));
     }
   }
-  const WheelSetpoint now = setpointFrom(command_.profile, time_, {before_left_, before_right_},
-                                         {command_.left_velocity, command_.right_velocity});
+  const WheelSetpoint now = setpointAt(time_);
   before_left_ = now.left;
   before_right_ = now.right;
+  last_write_ = time_;
   // Stored in place (the vector keeps its capacity: no allocation per write).
   command_.left_velocity = command.left_velocity;
   command_.right_velocity = command.right_velocity;
@@ -333,6 +334,19 @@ bool KinematicSimulator::write(const WheelCommand& command, std::string* error) 
     std::stable_sort(command_.profile.begin(), command_.profile.end(), by_start);
   }
   return true;
+}
+
+WheelSetpoint KinematicSimulator::setpointAt(double t) const {
+  if (options_.command_timeout <= 0.0) {
+    return setpointFrom(command_.profile, t, {before_left_, before_right_},
+                        {command_.left_velocity, command_.right_velocity});
+  }
+  const double deadline = last_write_ + options_.command_timeout;
+  if (t >= deadline) return WheelSetpoint();  // zero, with no end
+  WheelSetpoint setpoint = setpointFrom(command_.profile, t, {before_left_, before_right_},
+                                        {command_.left_velocity, command_.right_velocity});
+  setpoint.until = std::min(setpoint.until, deadline);
+  return setpoint;
 }
 
 void KinematicSimulator::advanceTo(double time) {
@@ -350,8 +364,7 @@ void KinematicSimulator::advanceTo(double time) {
   // Piece by piece, on each of which both set-points are linear in time.
   double t = time_;
   while (t < time) {
-    const WheelSetpoint piece = setpointFrom(command_.profile, t, {before_left_, before_right_},
-                                             {command_.left_velocity, command_.right_velocity});
+    const WheelSetpoint piece = setpointAt(t);
     const double end = std::min(piece.until, time);
     const double duration = end - t;
     const WheelMotion left(piece.left, piece.left_acceleration, left_velocity_, tau);

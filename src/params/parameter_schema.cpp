@@ -130,6 +130,10 @@ std::vector<ParameterSpec> buildSchema() {
                      "the machine goes"));
   t.push_back(number("request_timeout", 2.0, "s", 0.001, 3600.0, kNode,
                      "how long a service waits for the control loop"));
+  t.push_back(number("max_control_gap", 0.5, "s", 0.01, 3600.0, kNode,
+                     "a gap between two control ticks longer than this while moving (a stall, "
+                     "/clock jumping forward) stops the leg as a driver fault does; at least 10 "
+                     "control periods are used"));
   t.push_back(covariance("pose_covariance_diagonal",
                          "x y z roll pitch yaw variances of odom's pose (m^2, rad^2)"));
   t.push_back(covariance("twist_covariance_diagonal",
@@ -151,6 +155,10 @@ std::vector<ParameterSpec> buildSchema() {
                       "seed of the slip noise (an XmlRpc int: 31 bits)"));
   t.push_back(number("simulator/fault_after", -1.0, "s", -1.0, 1e9, kSimulator,
                      "every encoder read after this many seconds fails (tests); -1: never"));
+  t.push_back(number("simulator/command_timeout", 0.5, "s", 0.0, 60.0, kSimulator,
+                     "the base's watchdog: this long after the last set-point write the "
+                     "set-points drop to zero (the wheels follow at the motor lag); 0: off; "
+                     "leg_node only; 0 or longer than two control periods"));
   // --- yamabico_leg/JointTopicDriver.
   t.push_back(text("joint_topic_driver/left_command_topic",
                    "left_wheel_velocity_controller/command", StringRule::kRosName,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include <ros/console.h>
@@ -79,8 +80,16 @@ bool ControlLoop::load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::st
   if (!use_sim_time && options_.drive_clock) {
     ROS_WARN("~drive_clock is set but /use_sim_time is not: running on wall time");
   }
+  // A tick skipped after kLatePeriods is no stall: the gap must be longer than that.
+  const double min_gap = 2.0 * TickSchedule::kLatePeriods * period_;
+  double max_control_gap = options_.max_control_gap;
+  if (max_control_gap < min_gap) {
+    ROS_WARN("~max_control_gap %g s is shorter than %g control periods: using %g s",
+             max_control_gap, 2.0 * TickSchedule::kLatePeriods, min_gap);
+    max_control_gap = min_gap;
+  }
   clock_ = std::make_unique<LoopClock>(nh, clockModeFor(use_sim_time, options_.drive_clock),
-                                       options_.realtime_factor, period_);
+                                       options_.realtime_factor, period_, max_control_gap);
   try {
     loader_ = std::make_unique<pluginlib::ClassLoader<WheelDriver>>("yamabico_leg",
                                                                     "yamabico_leg::WheelDriver");
@@ -94,7 +103,7 @@ bool ControlLoop::load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::st
              "' (declared:" + declared + "): " + e.what();
     return false;
   }
-  driver_->setTimeOrigin(clock_->origin().rosTime());
+  driver_->setTimeOrigin(clock_->origin().offset());
   ros::NodeHandle driver_nh(private_nh, driver_->parameterNamespace());
   std::string driver_error;
   if (!driver_->init(nh, driver_nh, options_.leg, &driver_error)) {
@@ -115,7 +124,7 @@ bool ControlLoop::driverProvidesJointStates() const { return driver_->providesJo
 
 TimeOrigin ControlLoop::restartClock() {
   clock_->restart();
-  driver_->setTimeOrigin(clock_->origin().rosTime());
+  driver_->setTimeOrigin(clock_->origin().offset());
   return clock_->origin();
 }
 
@@ -222,9 +231,18 @@ std::string ControlLoop::OnLoop::takeLoopStatistics() {
 void ControlLoop::run() {
   const TickSchedule& schedule = clock_->schedule();
   uint64_t k = 0;
+  // Engine time is continuous from 0 and never goes back (a jump back of ROS time moves the
+  // origin instead); a forward jump or a stall is a gap between two ticks.
+  double previous = 0.0;  // engine time of the last tick
   while (running_) {
     const double t = static_cast<double>(k) * period_;
-    if (!waitForTick(t)) break;
+    const Wait wait = waitForTick(t);
+    if (wait == Wait::kStop) break;
+    if (wait == Wait::kJumpedBack) {
+      // Tick k then comes one period after now (the first tick at once).
+      onJumpBack(k > 0 ? previous : 0.0, jump_back_);
+      continue;
+    }
     const double late = clock_->lateness(t);  // engine seconds
     if (k > 0) timing_.lateness.add(late);
     const TickSchedule::LateTick action = schedule.onLate(k, late);
@@ -243,26 +261,65 @@ void ControlLoop::run() {
       output_->waitBelow(kDrivenPublishBacklog);
       pending_.clock = t;
     }
+    if (k > 0) {
+      const double gap = schedule.controlGap(previous, t);
+      if (gap > 0.0 && !engine_->atRest()) onControlGap(gap);
+    }
     tick(t);
+    previous = t;
     ++k;
   }
 }
 
-bool ControlLoop::waitForTick(double t) {
+ControlLoop::Wait ControlLoop::waitForTick(double t) {
   const TickSchedule& schedule = clock_->schedule();
   for (;;) {
-    if (!running_ || !ros::ok()) return false;
+    if (!running_ || !ros::ok()) return Wait::kStop;
+    jump_back_ = clock_->takeJumpBack();
+    if (jump_back_ > 0.0) return Wait::kJumpedBack;
     const double late = clock_->lateness(t);
     if (schedule.isDue(late)) {
       // Due (or late): still run the requests that are ready, so that a loop with no slack (a
       // driven clock at a large realtime_factor) cannot starve them.
       requests_.runAvailable(0.0);
       output_->flush();  // the replies of those requests
-      return true;
+      return Wait::kDue;
     }
     requests_.runAvailable(std::min(schedule.wallSecondsToWait(late), 0.05));
     output_->flush();
   }
+}
+
+void ControlLoop::onJumpBack(double engine_time, double jump) {
+  const TimeOrigin origin = clock_->rebase(engine_time);
+  driver_->setTimeOrigin(origin.offset());
+  pending_.origin = origin;  // the publish thread stamps with it from these replies on
+  char reason[96];
+  std::snprintf(reason, sizeof(reason), "ROS time jumped back by %.3f s", jump);
+  ROS_WARN(
+      "leg_node: %s (to %.3f s): the executing command is ABORTED, the queue CANCELLED and the "
+      "wheels commanded to rest; control goes on at the new time",
+      reason, origin.stamp(engine_time).toSec());
+  engine_->abort(reason);
+  takeReplies();
+  handOff();
+  output_->flush();
+}
+
+void ControlLoop::onControlGap(double gap) {
+  char reason[128];
+  std::snprintf(reason, sizeof(reason),
+                "control gap of %.3f s between two ticks (max_control_gap %g s)", gap,
+                clock_->schedule().maxControlGap());
+  ROS_ERROR(
+      "leg_node: %s while moving: the executing command is ABORTED, the queue CANCELLED and the "
+      "wheels commanded to rest before the wheels are read again",
+      reason);
+  // At the last tick's instant, before the driver is read at the new one: the wheels are
+  // commanded to rest first (a simulated base then did not move in the gap), and no condition is
+  // located on motion the leg did not control.
+  engine_->abort(reason);
+  takeReplies();
 }
 
 void ControlLoop::tick(double t) {

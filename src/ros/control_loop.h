@@ -104,8 +104,14 @@ class ControlLoop {
   bool call(Task task, std::string* error);
 
  private:
+  enum class Wait { kDue, kStop, kJumpedBack };
   void run();                  // the control thread
-  bool waitForTick(double t);  // false when stopping
+  Wait waitForTick(double t);  // kJumpedBack: ROS time went back by jump_back_ seconds
+  // ROS time jumped back: the origin moves so that engine time `engine_time` (the last tick's)
+  // is now, and the leg stops (doc/contract.md 8, Time).
+  void onJumpBack(double engine_time, double jump);
+  // A gap of `gap` s between the last tick and the next one while moving: the leg stops.
+  void onControlGap(double gap);
   void tick(double t);
   void logDriverFault();
   void updatePrediction(double t);
@@ -123,6 +129,7 @@ class ControlLoop {
   std::unique_ptr<core::LegEngine> engine_;
   std::unique_ptr<LoopClock> clock_;
   bool driver_faulted_ = false;
+  double jump_back_ = 0.0;  // s, set by waitForTick()
   PublishRates rates_;
   PredictionPacer prediction_;
   std::vector<core::PathSample> unsent_samples_;  // go with the next odometry

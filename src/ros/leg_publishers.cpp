@@ -36,6 +36,7 @@ void LegPublishers::setTimeOrigin(const TimeOrigin& origin) {
 
 void LegPublishers::publish(TickOutput& output) {
   const std::string& frame = options_.odom_frame;
+  if (output.origin) setTimeOrigin(*output.origin);
   if (output.clock) {
     rosgraph_msgs::Clock clock;
     clock.clock = origin_.stamp(*output.clock);

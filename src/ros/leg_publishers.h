@@ -4,7 +4,7 @@
 // the control loop.
 //
 // Classes: LegPublishers. Threads: built (advertising every topic) on the main thread, which
-// also sets the time origin before the publish thread starts; publish() on the publish thread
+// also sets the first time origin before the publish thread starts; publish() on the publish thread
 // (`leg_publish`, the consumer of the TickOutputQueue) only.
 #pragma once
 
@@ -28,7 +28,8 @@ class LegPublishers {
   LegPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states,
                 const ros::Publisher& clock_publisher);
 
-  // Main thread, before the publish thread starts.
+  // Main thread, before the publish thread starts; then the publish thread, when a TickOutput
+  // brings a new origin (ROS time jumped back).
   void setTimeOrigin(const TimeOrigin& origin);
 
   // Publish thread: every message of `output`, in the order of its fields.

@@ -35,10 +35,11 @@ ClockRule clockRule(ClockMode mode, double realtime_factor) {
 // ---------------------------------------------------------------------------------------------
 // TickSchedule
 
-TickSchedule::TickSchedule(const ClockRule& rule, double period)
+TickSchedule::TickSchedule(const ClockRule& rule, double period, double max_control_gap)
     : rule_(rule),
       period_(period),
-      batches_ticks_(rule.drives_clock && period / rule.engine_per_wall < 0.1 * kBatchSlack) {}
+      batches_ticks_(rule.drives_clock && period / rule.engine_per_wall < 0.1 * kBatchSlack),
+      max_control_gap_(max_control_gap) {}
 
 double TickSchedule::wallSecondsToWait(double late) const {
   if (late >= 0.0) return 0.0;
@@ -68,8 +69,9 @@ TickSchedule::LateTick TickSchedule::onLate(uint64_t k, double late) const {
 // ---------------------------------------------------------------------------------------------
 // LoopClock
 
-LoopClock::LoopClock(ros::NodeHandle& nh, ClockMode mode, double realtime_factor, double period)
-    : rule_(clockRule(mode, realtime_factor)), schedule_(rule_, period) {
+LoopClock::LoopClock(ros::NodeHandle& nh, ClockMode mode, double realtime_factor, double period,
+                     double max_control_gap)
+    : rule_(clockRule(mode, realtime_factor)), schedule_(rule_, period, max_control_gap) {
   if (rule_.drives_clock) {
     const ros::WallTime now = ros::WallTime::now();
     origin_ = TimeOrigin(ros::Time(now.sec, now.nsec));
@@ -84,12 +86,28 @@ LoopClock::LoopClock(ros::NodeHandle& nh, ClockMode mode, double realtime_factor
     }
     origin_ = TimeOrigin(ros::Time::now());
   }
+  jumps_.reset(origin_.rosTime());
   wall_origin_ = std::chrono::steady_clock::now();
 }
 
 void LoopClock::restart() {
-  if (!rule_.drives_clock) origin_ = TimeOrigin(ros::Time::now());
+  if (!rule_.drives_clock) {
+    origin_ = TimeOrigin(ros::Time::now());
+    jumps_.reset(origin_.rosTime());
+  }
   wall_origin_ = std::chrono::steady_clock::now();
+}
+
+double LoopClock::takeJumpBack() {
+  if (!rule_.follows_ros_time) return 0.0;
+  return jumps_.observe(ros::Time::now());
+}
+
+TimeOrigin LoopClock::rebase(double engine_time) {
+  const ros::Time now = ros::Time::now();
+  jumps_.reset(now);
+  origin_ = TimeOrigin::at(now, engine_time);
+  return origin_;
 }
 
 double LoopClock::lateness(double t) const {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "handoff_queue.h"
+#include "time_origin.h"
 #include "yamabico_leg/core/leg_engine.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/reply.h"
@@ -30,9 +31,10 @@ struct PredictedPath {
   double time = 0.0;
 };
 
-// Published in this order (a driven clock's /clock first, so that the stamps after it are not
-// in the future).
+// Published in this order (a new time origin first, as it stamps the rest; then a driven clock's
+// /clock, so that the stamps after it are not in the future).
 struct TickOutput {
+  std::optional<TimeOrigin> origin;          // ROS time jumped back: the origin from now on
   std::optional<double> clock;               // engine time: /clock (driven clock)
   std::vector<core::Reply> replies;          // leg/reply
   std::optional<LegSample> status;           // leg/status
@@ -43,8 +45,8 @@ struct TickOutput {
   std::optional<double> path_time;           // engine time: publish leg/path and leg/markers
 
   bool empty() const {
-    return !clock && replies.empty() && !status && travelled.empty() && !odometry && !joints &&
-           !prediction && !path_time;
+    return !origin && !clock && replies.empty() && !status && travelled.empty() && !odometry &&
+           !joints && !prediction && !path_time;
   }
 };
 

@@ -329,6 +329,61 @@ TEST_F(KinematicSimulatorTest, ReadingAnEarlierTimeDoesNotGoBack) {
   EXPECT_DOUBLE_EQ(sim.truePose().theta, pose.theta);
 }
 
+TEST_F(KinematicSimulatorTest, CommandTimeoutStopsTheWheelsAfterTheLastWrite) {
+  // The watchdog: 0.5 s after the write at t = 0 the set-points drop to zero. Holding 2 rad/s,
+  // a read at t = 3 finds the angle of 0.5 s: 1 rad, the wheels at rest since t = 0.5.
+  SimulatorOptions options;
+  options.command_timeout = 0.5;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(2.0, 2.0));
+  WheelReading r = read(&sim, 0.4);  // before the timeout: 0.8 rad at 2 rad/s
+  EXPECT_NEAR(r.left_angle, 0.8, kTight);
+  EXPECT_DOUBLE_EQ(r.left_velocity, 2.0);
+  r = read(&sim, 3.0);
+  EXPECT_NEAR(r.left_angle, 1.0, kTight);
+  EXPECT_NEAR(r.right_angle, 1.0, kTight);
+  EXPECT_EQ(r.left_velocity, 0.0);
+  EXPECT_EQ(r.right_velocity, 0.0);
+  EXPECT_NEAR(sim.truePose().s, 0.1 * 1.0, kTight);  // radius 0.1 m
+  // A new write (at t = 3) starts the wheels again, from zero (the set-point in force) to the
+  // profile: 4 rad/s from t = 3 on, for 0.5 s more: 2 rad.
+  write(&sim, hold(4.0, 4.0));
+  r = read(&sim, 10.0);
+  EXPECT_NEAR(r.left_angle, 1.0 + 2.0, kTight);
+  EXPECT_EQ(r.left_velocity, 0.0);
+}
+
+TEST_F(KinematicSimulatorTest, CommandTimeoutCountsFromEveryWrite) {
+  // Writes every 0.1 s (a control loop) keep the wheels going: 10 rad/s for 2 s is 20 rad.
+  SimulatorOptions options;
+  options.command_timeout = 0.25;
+  KinematicSimulator sim(kTread, kRadius, options);
+  for (int k = 0; k < 20; ++k) {
+    read(&sim, 0.1 * k);
+    write(&sim, hold(10.0, 10.0));
+  }
+  const WheelReading r = read(&sim, 2.0);
+  EXPECT_NEAR(r.left_angle, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.right_velocity, 10.0);
+}
+
+TEST_F(KinematicSimulatorTest, CommandTimeoutWithALagDecaysAtTheMotorLag) {
+  // A step to 10 rad/s written at t = 0 from rest: w(t) = 10 (1 - e^(-t/0.2)) up to the timeout
+  // at t = 1 (w1 = 10 (1 - e^-5)); then the set-point is zero and w(t) = w1 e^(-(t-1)/0.2).
+  SimulatorOptions options;
+  options.motor_time_constant = 0.2;
+  options.command_timeout = 1.0;
+  KinematicSimulator sim(kTread, kRadius, options);
+  write(&sim, hold(10.0, 10.0));
+  const double w1 = 10.0 * (1.0 - std::exp(-5.0));
+  const WheelReading r = read(&sim, 1.4);
+  EXPECT_NEAR(r.left_velocity, w1 * std::exp(-2.0), kTight);
+  // Angle: 10 (1 - 0.2 (1 - e^-5)) up to t = 1, then w1 * 0.2 (1 - e^-2).
+  const double angle =
+      10.0 * (1.0 - 0.2 * (1.0 - std::exp(-5.0))) + w1 * 0.2 * (1.0 - std::exp(-2.0));
+  EXPECT_NEAR(r.left_angle, angle, kTight);
+}
+
 TEST_F(KinematicSimulatorTest, FirstOrderLagStepResponse) {
   // From rest, a step to 10 rad/s: w = 10 (1 - e^(-t/tau)), angle = 10 (t - tau (1 - e^(-t/tau))).
   SimulatorOptions options;
@@ -527,6 +582,8 @@ TEST_F(KinematicSimulatorTest, ValidateNamesTheOptionAndValue) {
             "right_radius_error must be > -1, got nan");
   EXPECT_EQ(message([](SimulatorOptions* o) { o->slip_noise = -0.5; }),
             "slip_noise must be >= 0, got -0.5");
+  EXPECT_EQ(message([](SimulatorOptions* o) { o->command_timeout = -0.5; }),
+            "command_timeout must be >= 0, got -0.5");
   EXPECT_EQ(message([](SimulatorOptions* o) {
               o->motor_time_constant = 0.05;
               o->encoder_ticks_per_rev = 4096;

@@ -11,7 +11,11 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/master.h>
+#include <ros/network.h>
 #include <ros/ros.h>
+#include <xmlrpcpp/XmlRpc.h>
 
 #include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
@@ -169,6 +173,90 @@ class LegClient {
 };
 
 inline void sleepWall(double seconds) { ros::WallDuration(seconds).sleep(); }
+
+// Every odom message with the wall time it arrived at, for tests that ask whether odometry kept
+// coming (and stayed finite) across a clock jump or a stall.
+class OdomRecorder {
+ public:
+  struct Entry {
+    nav_msgs::Odometry odom;
+    ros::WallTime received;
+  };
+  explicit OdomRecorder(ros::NodeHandle& nh) {
+    sub_ = nh.subscribe("odom", 100000, &OdomRecorder::onOdom, this,
+                        ros::TransportHints().tcpNoDelay());
+  }
+  ~OdomRecorder() { sub_.shutdown(); }
+  bool connected() const { return sub_.getNumPublishers() > 0; }
+  std::vector<Entry> entries() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_;
+  }
+  std::size_t count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.size();
+  }
+  // Every pose and twist number of every message is finite.
+  bool allFinite() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_) {
+      const auto& p = e.odom.pose.pose;
+      const auto& t = e.odom.twist.twist;
+      for (double v : {p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y,
+                       p.orientation.z, p.orientation.w, t.linear.x, t.linear.y, t.angular.z}) {
+        if (!std::isfinite(v)) return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.push_back(Entry{*m, ros::WallTime::now()});
+  }
+  ros::Subscriber sub_;
+  std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+// Every accepted command got exactly one final reply (TERMINATED, CANCELLED or ABORTED).
+inline void expectOneFinalEach(LegClient& leg, const std::vector<uint32_t>& ids) {
+  for (uint32_t id : ids) {
+    int finals = 0;
+    for (const auto& r : leg.repliesAbout(id)) finals += isFinalReply(r.kind);
+    EXPECT_EQ(finals, 1) << "command " << id;
+  }
+}
+
+// Command `id` got a reply of `kind`.
+inline bool hasFinal(LegClient& leg, uint32_t id, uint8_t kind) {
+  for (const auto& r : leg.repliesAbout(id)) {
+    if (r.kind == kind) return true;
+  }
+  return false;
+}
+
+// The process id of the ROS node `name` (e.g. "/leg_node"), from its slave API (as rosnode
+// does); -1 when it cannot be found.
+inline int nodePid(const std::string& name) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = name;
+  if (!ros::master::execute("lookupNode", args, result, payload, true)) return -1;
+  const std::string uri = static_cast<std::string>(payload);
+  std::string host;
+  uint32_t port = 0;
+  if (!ros::network::splitURI(uri, host, port)) return -1;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue pid_args, pid_result;
+  pid_args[0] = ros::this_node::getName();
+  if (!client.execute("getPid", pid_args, pid_result) ||
+      pid_result.getType() != XmlRpc::XmlRpcValue::TypeArray || pid_result.size() < 3) {
+    return -1;
+  }
+  return static_cast<int>(pid_result[2]);
+}
 
 // Builds structured commands.
 inline TerminatingCondition until(const std::string& variable, double value) {

@@ -104,6 +104,51 @@ TEST(TickSchedule, LateTicksAreSkippedUnlessTheClockIsOurs) {
   EXPECT_DOUBLE_EQ(late.wall_origin_shift, 0.04);
 }
 
+TEST(TickSchedule, AGapLongerThanMaxControlGapIsReported) {
+  const TickSchedule wall(clockRule(ClockMode::kWall, 1.0), 0.01, 0.5);
+  EXPECT_EQ(wall.maxControlGap(), 0.5);
+  EXPECT_EQ(wall.controlGap(1.0, 1.01), 0.0);  // the next tick
+  EXPECT_EQ(wall.controlGap(1.0, 1.5), 0.0);   // exactly the limit: no gap
+  // A stall of 1 s: the tick at 2.01 s after the one at 1.01 s.
+  EXPECT_NEAR(wall.controlGap(1.01, 2.01), 1.0, 1e-12);
+  // /clock 1 h forward: the skip lands 3600 s later.
+  EXPECT_NEAR(wall.controlGap(10.0, 3610.0), 3600.0, 1e-9);
+  // Without a limit (the default) there is never a gap.
+  const TickSchedule unlimited(clockRule(ClockMode::kWall, 1.0), 0.01);
+  EXPECT_EQ(unlimited.controlGap(0.0, 1e9), 0.0);
+}
+
+TEST(BackJumpDetector, AnyStepBackIsAJumpOfItsSize) {
+  BackJumpDetector detector;
+  detector.reset(ros::Time(100, 0));
+  EXPECT_EQ(detector.observe(ros::Time(100, 0)), 0.0);  // the same time: no jump
+  EXPECT_EQ(detector.observe(ros::Time(100, 5000000)), 0.0);
+  // 100.005 s -> 90.005 s: back 10 s.
+  EXPECT_NEAR(detector.observe(ros::Time(90, 5000000)), 10.0, 1e-9);
+  // Detected once: the new time is the latest now.
+  EXPECT_EQ(detector.observe(ros::Time(90, 5000000)), 0.0);
+  EXPECT_EQ(detector.observe(ros::Time(90, 10000000)), 0.0);
+  // A reset to 1 s.
+  EXPECT_NEAR(detector.observe(ros::Time(1, 0)), 89.01, 1e-9);
+  EXPECT_EQ(detector.latest(), ros::Time(1, 0));
+}
+
+TEST(TimeOrigin, RebasedOriginKeepsEngineTimeContinuous) {
+  // Started at ROS time 100 s; at engine time 7.5 s ROS time jumps back to 97.5 s.
+  const TimeOrigin first(ros::Time(100, 0));
+  EXPECT_EQ(first.stamp(7.5), ros::Time(107, 500000000));
+  const TimeOrigin moved = TimeOrigin::at(ros::Time(97, 500000000), 7.5);
+  EXPECT_EQ(moved.stamp(7.5), ros::Time(97, 500000000));
+  EXPECT_EQ(moved.stamp(7.51), ros::Time(97, 510000000));
+  EXPECT_EQ(moved.rosTime(), ros::Time(90, 0));
+  // A reset to 1 s after 3600 s of engine time: the origin is before ROS time 0, the stamps of
+  // the ticks that follow are right, and one before ROS time 0 is ROS time 0.
+  const TimeOrigin reset = TimeOrigin::at(ros::Time(1, 0), 3600.0);
+  EXPECT_EQ(reset.offset(), ros::Duration(-3599, 0));
+  EXPECT_EQ(reset.stamp(3600.25), ros::Time(1, 250000000));
+  EXPECT_EQ(reset.stamp(10.0), ros::Time(0, 0));
+}
+
 // The ticks k = 0 .. last (t = k / 100 s) on which `gate` lets a message through.
 std::vector<int> dueTicks(RateGate gate, int last) {
   std::vector<int> due;

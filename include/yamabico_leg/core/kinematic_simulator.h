@@ -27,6 +27,7 @@
 
 #include "yamabico_leg/core/path_integration.h"
 #include "yamabico_leg/core/wheel_interface.h"
+#include "yamabico_leg/core/wheel_profile.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -41,6 +42,10 @@ struct SimulatorOptions {
   // std::mt19937(seed) through one std::normal_distribution. 0: no slip and no draws.
   double slip_noise = 0.0;
   uint32_t seed = 1;  // for slip_noise
+  // The base's own watchdog: from this many seconds after the last write on (simulator time),
+  // both set-points are zero, the wheels following at the motor lag (at once without one), until
+  // the next write. 0: off.
+  double command_timeout = 0.0;
 
   // Empty when valid, else a message naming the first bad option and its value, e.g.
   // "motor_time_constant must be >= 0, got -1".
@@ -83,6 +88,8 @@ class KinematicSimulator : public WheelInterface {
 
  private:
   void advanceTo(double time);
+  // The set-point from `t` on: the stored command's, or zero once the watchdog expired.
+  WheelSetpoint setpointAt(double t) const;
 
   double tread_;
   double wheel_radius_;
@@ -104,6 +111,7 @@ class KinematicSimulator : public WheelInterface {
   // The set-point before the first segment of command_.profile: the one in force at the write.
   double before_left_ = 0.0;
   double before_right_ = 0.0;
+  double last_write_ = 0.0;  // simulator time of the last accepted write
   std::normal_distribution<double> slip_distribution_{0.0, 1.0};
 };
 

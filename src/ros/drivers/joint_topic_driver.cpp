@@ -62,7 +62,9 @@ class JointTopicDriver : public WheelDriver {
   bool read(double time, core::WheelReading* reading, std::string* error) override {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
-    for (const Wheel* wheel : {&left_, &right_}) {
+    for (Wheel* wheel : {&left_, &right_}) {
+      // ROS time went back (a simulator reset): a receipt in the future counts from now.
+      if (wheel->receipt > now) wheel->receipt = now;
       if (!wheel->received) {
         *error = "JointTopicDriver: no JointState for joint '" + wheel->name + "' yet on " +
                  subscriber_.getTopic();

@@ -2,7 +2,7 @@
 // the pluginlib interface. Its options are parameters in the node's ~simulator/ namespace
 // (config/default.yaml), read and checked by the parameter schema (ros_parameters.h):
 //   motor_time_constant (s), encoder_ticks_per_rev, left_radius_error, right_radius_error,
-//   slip_noise, seed.
+//   slip_noise, seed, command_timeout (the base's watchdog: leg_node only, leg_plan ignores it).
 // Fault injection for tests: the service ~simulator/inject_fault (std_srvs/Trigger) makes the
 // next encoder read fail, and ~simulator/fault_after (seconds after the node started, < 0: never)
 // makes every read after that instant fail.
@@ -32,9 +32,19 @@ class KinematicSimulatorDriver : public WheelDriver {
       const params::ParameterValues values = loadRosParameters(
           privateNamespaceOf(driver_nh, parameterNamespace()), params::kSimulator);
       options = params::toSimulatorOptions(values);
+      options.command_timeout = values.number("simulator/command_timeout");
       fault_after_ = values.number("simulator/fault_after");
     } catch (const params::ParameterError& e) {
       *error = std::string("KinematicSimulator: ") + e.what();
+      return false;
+    }
+    // Every tick writes: a watchdog shorter than two periods would stop the wheels between ticks.
+    const double min_timeout = 2.0 * parameters.controlPeriod();
+    if (options.command_timeout > 0.0 && options.command_timeout <= min_timeout) {
+      *error =
+          "KinematicSimulator: simulator/command_timeout must be 0 (off) or longer than two "
+          "control periods (" +
+          std::to_string(min_timeout) + " s), got " + std::to_string(options.command_timeout);
       return false;
     }
     simulator_ = std::make_unique<core::KinematicSimulator>(parameters.tread,
@@ -43,10 +53,10 @@ class KinematicSimulatorDriver : public WheelDriver {
         driver_nh.advertiseService("inject_fault", &KinematicSimulatorDriver::injectFault, this);
     ROS_INFO(
         "KinematicSimulator: tread %.4f m, wheel radius %.4f m, motor lag %g s, %d ticks/rev,"
-        " radius errors %g/%g, slip noise %g (seed %u)",
+        " radius errors %g/%g, slip noise %g (seed %u), command timeout %g s",
         parameters.tread, parameters.wheel_radius, options.motor_time_constant,
         options.encoder_ticks_per_rev, options.left_radius_error, options.right_radius_error,
-        options.slip_noise, options.seed);
+        options.slip_noise, options.seed, options.command_timeout);
     return true;
   }
 
