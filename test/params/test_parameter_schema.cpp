@@ -24,7 +24,7 @@ TEST(ParameterSchema, EveryNameOnceWithADocAndAValidDefault) {
     EXPECT_EQ(checkParameter(spec, spec.default_value), "") << spec.name;
     node_only += spec.owners == kNode ? 1 : 0;
   }
-  EXPECT_EQ(names.size(), 36u);
+  EXPECT_EQ(names.size(), 38u);  // 36, then max_control_gap and simulator/command_timeout
   EXPECT_GE(node_only, 8);
 }
 

@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -87,6 +89,13 @@ double secondsUntilOdomIn(OdomRecorder& odom, ros::WallTime jumped, double low, 
   return -1.0;
 }
 
+// The number after `prefix` in `text` (the seconds a reason names), NaN when there is none.
+double secondsAfter(const std::string& text, const std::string& prefix) {
+  const std::size_t at = text.find(prefix);
+  if (at == std::string::npos) return std::nan("");
+  return std::atof(text.c_str() + at + prefix.size());
+}
+
 TEST(ClockJumps, BackAbortsAndGoesOnForwardIsAGap) {
   SimClock clock(100.0);
   ros::NodeHandle nh;
@@ -105,13 +114,13 @@ TEST(ClockJumps, BackAbortsAndGoesOnForwardIsAGap) {
   ros::WallTime jumped = ros::WallTime::now();
   clock.jump(-10.0);
   const double back_delay = secondsUntilOdomIn(odom, jumped, from - 11.0, from - 8.0, 5.0);
-  ROS_INFO("[clock_jumps] back 10 s: first odom at the new time after %.3f s (wall)",
-              back_delay);
+  ROS_INFO("[clock_jumps] back 10 s: first odom at the new time after %.3f s (wall)", back_delay);
   EXPECT_GE(back_delay, 0.0) << "no odom at the new time within 5 s: the node froze";
   EXPECT_LT(back_delay, 1.0);
   ASSERT_TRUE(leg.waitForFinal(r.ids, 5.0)) << "no final replies within 5 s of the jump";
   Reply aborted = leg.reply(r.ids[0], Reply::ABORTED);
-  EXPECT_NE(aborted.detail.find("jumped back by 10"), std::string::npos) << aborted.detail;
+  EXPECT_NEAR(secondsAfter(aborted.detail, "ROS time jumped back by "), 10.0, 0.1)
+      << aborted.detail;
   EXPECT_EQ(leg.reply(r.ids[1], Reply::CANCELLED).command_id, r.ids[1]);
   ASSERT_TRUE(leg.waitForRest(5.0));
   EXPECT_EQ(leg.lastStatus().vr, 0.0);
@@ -133,7 +142,7 @@ TEST(ClockJumps, BackAbortsAndGoesOnForwardIsAGap) {
   EXPECT_FALSE(hasFinal(leg, r.ids[0], Reply::TERMINATED))
       << "TERMINATED at SSO " << leg.reply(r.ids[0], Reply::TERMINATED).status.sso;
   aborted = leg.reply(r.ids[0], Reply::ABORTED);
-  EXPECT_NE(aborted.detail.find("control gap of 36"), std::string::npos) << aborted.detail;
+  EXPECT_NEAR(secondsAfter(aborted.detail, "control gap of "), 3600.0, 0.1) << aborted.detail;
   ASSERT_TRUE(leg.waitForRest(5.0));
   const double grew = leg.lastStatus().ss - ss_before;
   ROS_INFO("[clock_jumps] forward 1 h: SS grew %.4f m after the jump", grew);
@@ -152,7 +161,7 @@ TEST(ClockJumps, BackAbortsAndGoesOnForwardIsAGap) {
   clock.set(1.0);
   const double reset_delay = secondsUntilOdomIn(odom, jumped, 0.9, 4.0, 5.0);
   ROS_INFO("[clock_jumps] reset to 1 s: first odom at the new time after %.3f s (wall)",
-              reset_delay);
+           reset_delay);
   EXPECT_GE(reset_delay, 0.0);
   EXPECT_LT(reset_delay, 1.0);
   ASSERT_TRUE(leg.waitForFinal(r.ids, 5.0));
