@@ -45,8 +45,7 @@ TEST(ControlGap, AStallWhileMovingAbortsAndNeverOvershootsACondition) {
     ADD_FAILURE() << "TERMINATED at SSO " << leg.reply(r.ids[0], Reply::TERMINATED).status.sso;
   }
   const Reply aborted = leg.reply(r.ids[0], Reply::ABORTED);
-  ROS_INFO("[control_gap] ABORTED at SSO %.4f: %s", aborted.status.sso,
-              aborted.detail.c_str());
+  ROS_INFO("[control_gap] ABORTED at SSO %.4f: %s", aborted.status.sso, aborted.detail.c_str());
   EXPECT_NE(aborted.detail.find("control gap of "), std::string::npos) << aborted.detail;
   EXPECT_NE(aborted.detail.find("max_control_gap 0.5 s"), std::string::npos) << aborted.detail;
   EXPECT_LT(aborted.status.sso, 0.5);
