@@ -68,6 +68,8 @@ class JointTopicDriver : public WheelDriver {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
     for (Wheel* wheel : {&left_, &right_}) {
+      // ROS time went back (a simulator reset): a receipt in the future counts from now.
+      if (wheel->receipt > now) wheel->receipt = now;
       if (!wheel->fault.empty()) {
         *error = wheel->fault;
         wheel->fault_reported = true;
@@ -150,14 +152,17 @@ class JointTopicDriver : public WheelDriver {
   // Empty when the values of joint `i` in `msg` may be used, else the fault (the caller holds
   // the lock).
   std::string refusal(const Wheel& wheel, const sensor_msgs::JointState& msg, std::size_t i,
-                      const ros::Time& stamp) const {
+                      const ros::Time& stamp, const ros::Time& now) const {
     const std::string joint = "JointTopicDriver: joint '" + wheel.name + "' ";
     const std::string where = " in the JointState on " + subscriber_.getTopic();
     if (!std::isfinite(msg.position[i]))
       return joint + "position is " + text(msg.position[i]) + where;
     if (i < msg.velocity.size() && !std::isfinite(msg.velocity[i]))
       return joint + "velocity is " + text(msg.velocity[i]) + where;
-    if (wheel.received && stamp < wheel.stamp) {
+    // Older than the last accepted one: a fault, unless ROS time itself went back (a simulator
+    // reset, `rosbag play --loop`: the last stamp is then in the future and the history is void;
+    // the node handles the jump itself, doc/contract.md 8 "Time").
+    if (wheel.received && stamp < wheel.stamp && wheel.stamp <= now) {
       return joint + "JointState stamp " + text(stamp) + " is older than the previous one " +
              text(wheel.stamp) + " (" + text(wheel.stamp - stamp) + " s back)" + where;
     }
@@ -173,7 +178,7 @@ class JointTopicDriver : public WheelDriver {
                                                    : nullptr;
       if (!wheel || i >= msg->position.size()) continue;
       const ros::Time stamp = msg->header.stamp.isZero() ? now : msg->header.stamp;
-      const std::string refused = refusal(*wheel, *msg, i, stamp);
+      const std::string refused = refusal(*wheel, *msg, i, stamp, now);
       wheel->newest_refused = !refused.empty();
       if (wheel->newest_refused) {
         // The last good values stay; the reads fail (the control loop logs it).
