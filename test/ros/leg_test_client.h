@@ -213,6 +213,12 @@ class OdomRecorder {
     std::lock_guard<std::mutex> lock(mutex_);
     return entries_.size();
   }
+  std::vector<nav_msgs::Odometry> messages() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<nav_msgs::Odometry> out;
+    for (const Entry& e : entries_) out.push_back(e.odom);
+    return out;
+  }
   // Every pose and twist number of every message is finite.
   bool allFinite() {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -106,32 +106,6 @@ class FakeBase {
   std::vector<std::pair<ros::WallTime, double>> left_commands_;
 };
 
-// Every odom message from the start of the test process.
-class OdomRecorder {
- public:
-  explicit OdomRecorder(ros::NodeHandle& nh) {
-    sub_ = nh.subscribe("odom", 100000, &OdomRecorder::onOdom, this,
-                        ros::TransportHints().tcpNoDelay());
-  }
-  ~OdomRecorder() { sub_.shutdown(); }
-  std::vector<nav_msgs::Odometry> all() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return odoms_;
-  }
-  std::size_t size() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return odoms_.size();
-  }
-
- private:
-  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    odoms_.push_back(*m);
-  }
-  ros::Subscriber sub_;
-  std::mutex mutex_;
-  std::vector<nav_msgs::Odometry> odoms_;
-};
 
 // One base, one leg client and one odom recorder for both tests (the base's angles go on).
 std::unique_ptr<FakeBase> base;
@@ -206,7 +180,7 @@ TEST(JointStateFaults, ANaNPositionAbortsAndOdomStaysFinite) {
             std::string::npos)
       << detail;
   expectServing();
-  const std::vector<nav_msgs::Odometry> all = odom->all();
+  const std::vector<nav_msgs::Odometry> all = odom->messages();
   EXPECT_GT(all.size(), 100u);  // 50 Hz for several seconds
   int bad = 0;
   for (const auto& o : all) bad += !finite(o);
@@ -215,7 +189,7 @@ TEST(JointStateFaults, ANaNPositionAbortsAndOdomStaysFinite) {
 
 TEST(JointStateFaults, StampsGoingBackAbortAndOdomNeverStepsBack) {
   ASSERT_TRUE(leg->waitForLeg());
-  const std::size_t first = odom->size();
+  const std::size_t first = odom->count();
   // 10 messages (0.1 s) stamped 0.5 s back: each older than the last good one.
   const std::string detail = abortByBadJointStates([] { base->stampBack(0.5, 10); });
   EXPECT_NE(detail.find("JointTopicDriver: joint '"), std::string::npos) << detail;
@@ -226,7 +200,7 @@ TEST(JointStateFaults, StampsGoingBackAbortAndOdomNeverStepsBack) {
 
   // Driving forward along +x (heading 0: both wheels always at the same speed): while the
   // measured speed is above 0.05 m/s, x never decreases between two odom messages.
-  const std::vector<nav_msgs::Odometry> all = odom->all();
+  const std::vector<nav_msgs::Odometry> all = odom->messages();
   ASSERT_GT(all.size(), first + 100);
   int forward_pairs = 0;
   for (std::size_t i = first + 1; i < all.size(); ++i) {
