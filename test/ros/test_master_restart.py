@@ -11,11 +11,14 @@ leg_node with the simulator, then:
      own process) must find leg/get and leg/command_text at the master; within 3 s of that node
      being up it must get the VALUE reply of `get (SS)` sent on leg/command_text through its own
      leg/reply subscription, and receive odom;
-  4. leg_cmd's motion must end TERMINATED (it kept going during the outage).
+  4. leg_cmd's motion must end TERMINATED (it kept going during the outage), with exactly one
+     final reply, and every odom message an odom recorder (a node connected before the kill)
+     received, before, during and after the outage, must be finite, with some after the restart.
 Writes a JUnit XML file (one testcase a step) and exits 1 on a failure.
 
   test_master_restart.py RESULTS.xml LEG_NODE LEG_CMD CONFIG_YAML
 """
+import math
 import os
 import signal
 import socket
@@ -72,6 +75,37 @@ report("reply_on_new_client", value.is_set(), "no VALUE reply to get (SS) on leg
 report("odom_on_new_client", odom.wait(max(0.0, deadline - time.time())), "no odom")
 rospy.signal_shutdown("done")
 '''
+
+
+# The odom recorder: connected to leg_node before the master is killed (node-to-node connections
+# survive the master); prints "odom T X Y YAW_Z YAW_W VX WZ" per message (T: wall time).
+ODOM_RECORDER = r'''
+import sys, time
+import rospy
+from nav_msgs.msg import Odometry
+def on(m):
+    p, t = m.pose.pose, m.twist.twist
+    print("odom %.6f %r %r %r %r %r %r" % (time.time(), p.position.x, p.position.y,
+          p.orientation.z, p.orientation.w, t.linear.x, t.angular.z), flush=True)
+rospy.init_node("master_restart_odom", anonymous=True)
+rospy.Subscriber("odom", Odometry, on, queue_size=1000)
+print("recorder up", flush=True)
+rospy.spin()
+'''
+
+
+def odom_checks(log, restart):
+    """(finite, after): every recorded odom value finite; how many arrived after `restart`."""
+    finite, after, seen = True, 0, 0
+    for line in log.splitlines():
+        fields = line.split()
+        if len(fields) != 8 or fields[0] != "odom":
+            continue
+        seen += 1
+        values = [float(v) for v in fields[1:]]
+        finite = finite and all(math.isfinite(v) for v in values)
+        after += values[0] > restart
+    return finite and seen > 0, after
 
 
 def free_port():
@@ -134,6 +168,10 @@ def main():
         started = "STARTED" in log_of("leg_cmd")
         cases.append(("old_client_started", started, "leg_cmd saw STARTED" if started else
                       "leg_cmd saw no STARTED\n" + log_of("leg_cmd")))
+        start("odom_recorder", [sys.executable, "-c", ODOM_RECORDER])
+        end = time.time() + 20
+        while time.time() < end and "odom " not in log_of("odom_recorder"):
+            time.sleep(0.05)
         # 2. Kill the master, restart it on the same port.
         master.send_signal(signal.SIGKILL)
         master.wait()
@@ -162,6 +200,15 @@ def main():
         ok = old.returncode == 0 and "TERMINATED" in log_of("leg_cmd")
         cases.append(("motion_kept_going", ok, ("leg_cmd exit %s\n" % old.returncode) +
                       log_of("leg_cmd")))
+        finals = [l for l in log_of("leg_cmd").splitlines()
+                  if len(l.split()) >= 3 and l.split()[1] in ("TERMINATED", "CANCELLED", "ABORTED")]
+        cases.append(("one_final_reply", len(finals) == 1,
+                      "%d final replies:\n%s" % (len(finals), "\n".join(finals))))
+        time.sleep(0.5)  # some odom after the motion
+        with open(os.path.join(work, "odom_recorder.log")) as f:  # all of it, not log_of's tail
+            finite, after = odom_checks(f.read(), restart)
+        cases.append(("odom_finite_across_restart", finite and after > 0,
+                      "all finite: %s; %d odom messages after the restart" % (finite, after)))
         logged = "ROS master restarted" in log_of(node_log)
         cases.append(("restart_logged", logged, "leg_node's log:\n" + log_of(node_log)))
     except Exception as e:  # a setup failure is one failed testcase
