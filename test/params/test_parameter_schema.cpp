@@ -24,7 +24,9 @@ TEST(ParameterSchema, EveryNameOnceWithADocAndAValidDefault) {
     EXPECT_EQ(checkParameter(spec, spec.default_value), "") << spec.name;
     node_only += spec.owners == kNode ? 1 : 0;
   }
-  EXPECT_EQ(names.size(), 38u);  // 36, then max_control_gap and simulator/command_timeout
+  // 36, then max_control_gap and simulator/command_timeout (Time), then stop_deceleration,
+  // cmd_vel_timeout, cmd_vel_preempts and brain_timeout (doc/contract.md 7.1, 7.2).
+  EXPECT_EQ(names.size(), 42u);
   EXPECT_GE(node_only, 8);
 }
 

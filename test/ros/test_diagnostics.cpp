@@ -1,9 +1,11 @@
 // /diagnostics of a running leg_node (doc/contract.md 7.3): five statuses with the node's
 // hardware id, OK when idle; ERROR for the wheel driver in the window of a fault, OK again after;
-// WARN for the command queue at 9 of 10 places; the control loop's achieved rate.
+// WARN for the command queue at 9 of 10 places; safety WARN while the emergency stop is engaged;
+// the control loop's and the odometry's achieved rates.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
 
 #include <map>
@@ -114,6 +116,23 @@ TEST(Diagnostics, IdleOkThenDriverFaultThenQueueWarning) {
   EXPECT_NE(queue.message.find("9 of 10"), std::string::npos) << queue.message;
   ASSERT_TRUE(leg.waitForFinal(many.ids, 60.0));
   ASSERT_TRUE(diagnostics.waitFor("command queue", ok, 5.0));
+
+  // The emergency stop: safety WARN while engaged (mode LOCKED), OK once released.
+  ros::NodeHandle nh;
+  ros::Publisher estop = nh.advertise<std_msgs::Bool>("leg/emergency_stop", 1, true);
+  std_msgs::Bool engaged;
+  engaged.data = true;
+  estop.publish(engaged);
+  DiagnosticStatus safety;
+  ASSERT_TRUE(diagnostics.waitFor(
+      "safety", [](const DiagnosticStatus& s) { return isLevel(s, DiagnosticStatus::WARN); }, 5.0,
+      &safety));
+  EXPECT_NE(safety.message.find("emergency stop engaged"), std::string::npos) << safety.message;
+  EXPECT_EQ(Diagnostics::value(safety, "mode"), "LOCKED");
+  engaged.data = false;
+  estop.publish(engaged);
+  ASSERT_TRUE(diagnostics.waitFor("safety", ok, 5.0, &safety));
+  EXPECT_EQ(Diagnostics::value(safety, "mode"), "IDLE");
 }
 
 }  // namespace
