@@ -106,14 +106,15 @@ class FakeBase {
   std::vector<std::pair<ros::WallTime, double>> left_commands_;
 };
 
-// Every odom message from the start of the test process.
-class OdomRecorder {
+// Every odom message from the start of the test process (as they came; leg_test_client.h has
+// an OdomRecorder with the arrival times).
+class OdomMessages {
  public:
-  explicit OdomRecorder(ros::NodeHandle& nh) {
-    sub_ = nh.subscribe("odom", 100000, &OdomRecorder::onOdom, this,
+  explicit OdomMessages(ros::NodeHandle& nh) {
+    sub_ = nh.subscribe("odom", 100000, &OdomMessages::onOdom, this,
                         ros::TransportHints().tcpNoDelay());
   }
-  ~OdomRecorder() { sub_.shutdown(); }
+  ~OdomMessages() { sub_.shutdown(); }
   std::vector<nav_msgs::Odometry> all() {
     std::lock_guard<std::mutex> lock(mutex_);
     return odoms_;
@@ -135,7 +136,7 @@ class OdomRecorder {
 
 // One base, one leg client and one odom recorder for both tests (the base's angles go on).
 std::unique_ptr<FakeBase> base;
-std::unique_ptr<OdomRecorder> odom;
+std::unique_ptr<OdomMessages> odom;
 std::unique_ptr<LegClient> leg;
 
 bool finite(const nav_msgs::Odometry& o) {
@@ -252,7 +253,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "test_joint_state_faults");
   ros::NodeHandle nh;
   base = std::make_unique<FakeBase>(nh);
-  odom = std::make_unique<OdomRecorder>(nh);
+  odom = std::make_unique<OdomMessages>(nh);
   leg = std::make_unique<LegClient>();
   ros::AsyncSpinner spinner(3);
   spinner.start();
