@@ -271,7 +271,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_driver_tap yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
           joint_topic_driver joint_state_faults fast_clock diagnostics safety clock_jumps
-          control_gap)
+          control_gap joint_clock_jumps)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
