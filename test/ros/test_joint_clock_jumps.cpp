@@ -166,19 +166,37 @@ TEST(JointClockJumps, BackTenSecondsAbortsAndTheDriverServesAtOnce) {
   ASSERT_TRUE(r.success) << r.message;
   ASSERT_EQ(r.ids.size(), 1u);
   all_ids.push_back(r.ids[0]);
-  const bool started = leg.waitForReply(r.ids[0], Reply::STARTED, 5.0);
+  const uint32_t id = r.ids[0];
+  leg.waitForReplies(
+      [id](const std::vector<Reply>& replies) {
+        for (const Reply& x : replies) {
+          if (x.command_id == id && (x.kind == Reply::STARTED || isFinalReply(x.kind))) return true;
+        }
+        return false;
+      },
+      5.0);
+  const bool started = hasFinal(leg, id, Reply::STARTED);
   const double started_after = (ros::WallTime::now() - jumped).toSec();
-  ROS_INFO("[joint_clock_jumps] new command accepted %.3f s, STARTED %.3f s after the jump (wall)",
-           accepted_after, started_after);
-  EXPECT_TRUE(started) << "no STARTED within 5 s";
+  ROS_INFO(
+      "[joint_clock_jumps] new command accepted %.3f s, STARTED (or final) %.3f s after the jump "
+      "(wall)",
+      accepted_after, started_after);
+  EXPECT_TRUE(started) << "not STARTED (within 5 s)";
   EXPECT_LT(accepted_after, 1.5);
   EXPECT_LT(started_after, 2.0);
   ASSERT_TRUE(leg.waitForFinal(r.ids, 20.0)) << "no final reply within 20 s";
   for (const Reply& x : leg.repliesAbout(r.ids[0])) {
     EXPECT_NE(x.kind, Reply::ABORTED) << "ABORTED: " << x.detail;
   }
-  ASSERT_TRUE(hasFinal(leg, r.ids[0], Reply::TERMINATED));
+  std::string replies;
+  for (const Reply& x : leg.repliesAbout(r.ids[0])) {
+    replies +=
+        std::string(" ") + replyKindName(x.kind) + (x.detail.empty() ? "" : " (" + x.detail + ")");
+  }
+  ASSERT_TRUE(hasFinal(leg, r.ids[0], Reply::TERMINATED)) << "replies:" << replies;
   const Reply terminated = leg.reply(r.ids[0], Reply::TERMINATED);
+  ROS_INFO("[joint_clock_jumps] TERMINATED at SSO %.6f m, stamp %.3f s (jumped from %.3f s)",
+           terminated.status.sso, terminated.header.stamp.toSec(), from);
   EXPECT_NEAR(terminated.status.sso, 0.1, 1e-3);
   // At the new time: 10 s back, a few seconds on at most.
   EXPECT_GT(terminated.header.stamp.toSec(), from - 10.5);
