@@ -20,6 +20,7 @@
 // Needs a terminal on stdin (raw mode, restored on exit, Ctrl-C, SIGINT, SIGTERM and SIGHUP). In a
 // launch file: <node ... launch-prefix="xterm -e"/>.
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -85,8 +86,16 @@ geometry_msgs::Twist ToTwist(const yamabico_leg::tools::Velocity& velocity) {
   return twist;
 }
 
+// The terminal's width in columns, 0 when unknown.
+int TerminalColumns() {
+  winsize size{};
+  return ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 ? size.ws_col : 0;
+}
+
 void DrawStatus(const std::string& line) {
-  std::printf("\r%s\x1b[K", line.c_str());  // \x1b[K: clear the rest of the line
+  // Cut to the width: a line that wraps makes every redraw a new line.
+  const std::string fitted = yamabico_leg::tools::FitToTerminal(line, TerminalColumns());
+  std::printf("\r%s\x1b[K", fitted.c_str());  // \x1b[K: clear the rest of the line
   std::fflush(stdout);
 }
 

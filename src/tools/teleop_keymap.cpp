@@ -228,5 +228,10 @@ std::string TeleopController::StatusLine(double now) const {
   return line;
 }
 
+std::string FitToTerminal(const std::string& line, int columns) {
+  if (columns <= 0 || static_cast<int>(line.size()) < columns) return line;
+  return line.substr(0, static_cast<std::size_t>(columns - 1));
+}
+
 }  // namespace tools
 }  // namespace yamabico_leg

@@ -69,6 +69,11 @@ class KeyDecoder {
   State state_ = State::kText;
 };
 
+// `line` cut to fit a terminal of `columns` (one column left free: a line that fills the last
+// column wraps on many terminals, and every redraw with '\r' then starts a new line). columns <= 0
+// (unknown): the whole line.
+std::string FitToTerminal(const std::string& line, int columns);
+
 // The teleop state machine. Times are seconds on any monotonic clock.
 class TeleopController {
  public:

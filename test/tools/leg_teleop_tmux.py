@@ -152,6 +152,24 @@ class LegTeleopInTmux(unittest.TestCase):
         screens.append(("after q and j", self.tmux.screen()))
         self.assertIn("speed 0.220 m/s (max 1.000)  turn 1.100 rad/s (max 2.000)", screens[3][1])
 
+        # An 80-column terminal: the status line (~105 characters while a key is held) is cut to
+        # 79, so every redraw stays on one line (a wrapped line made each redraw a new line).
+        self.tmux.run("resize-window", "-t", "teleop", "-x", "80", "-y", "20")
+        time.sleep(0.3)
+        start = self.recorder.count()
+        hold(self.tmux, "i", 0.5)
+        narrow = self.tmux.screen()
+        screens.append(("80 columns, holding i", narrow))
+        # (the line drawn before the resize may have been re-wrapped by tmux: only the held one
+        # counts)
+        status_lines = [l for l in narrow.splitlines()
+                        if l.startswith("speed 0.220 m/s") and "held 'i'" in l]
+        self.assertEqual(len(status_lines), 1, narrow)
+        self.assertLessEqual(len(status_lines[0]), 79, narrow)
+        self.assertIn("held 'i'", status_lines[0], narrow)
+        self.wait_for(start, lambda t: len(t) >= 2 and t[-1][1:] == (0.0, 0.0),
+                      self.key_timeout + SLACK, "no zero Twist after releasing i (80 columns)")
+
         # Ctrl-C while holding i: a zero, the exit, the terminal restored.
         start = self.recorder.count()
         hold(self.tmux, "i", 0.3)

@@ -295,6 +295,15 @@ TEST(TeleopController, StatusLineShowsStepsAndWhatIsSent) {
             "v +0.220 m/s  w -1.000 rad/s");
 }
 
+TEST(FitToTerminal, CutsToOneColumnLessThanTheWidth) {
+  const std::string line(105, 'x');  // the status line with a held key is ~105 characters
+  EXPECT_EQ(FitToTerminal(line, 80), std::string(79, 'x'));
+  EXPECT_EQ(FitToTerminal(line, 105), std::string(104, 'x'));  // filling the last column wraps
+  EXPECT_EQ(FitToTerminal(line, 106), line);
+  EXPECT_EQ(FitToTerminal(line, 0), line);  // unknown width
+  EXPECT_EQ(FitToTerminal("", 80), "");
+}
+
 }  // namespace
 }  // namespace tools
 }  // namespace yamabico_leg
