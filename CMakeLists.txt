@@ -12,7 +12,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # none of them.
 set(YAMABICO_ROS_COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs urdf pluginlib diagnostic_msgs diagnostic_updater)
+  tf2 tf2_ros tf2_geometry_msgs urdf pluginlib diagnostic_msgs diagnostic_updater
+  dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${YAMABICO_ROS_COMPONENTS} message_generation)
 # Eigen: the kinematic simulator's 2-D displacements and rotations (in .cpp files only).
 find_package(Eigen3 REQUIRED)
@@ -23,12 +24,16 @@ find_package(nlohmann_json REQUIRED)
 add_message_files(FILES LegStatus.msg Reply.msg TerminatingCondition.msg MotionCommand.msg)
 add_service_files(FILES Get.srv Update.srv SetInterval.srv ResetInterval.srv Execute.srv)
 generate_messages(DEPENDENCIES std_msgs)
+# leg_node's runtime settings (doc/contract.md 7.3): yamabico_leg/LegConfig.h. Before
+# catkin_package(), as the macro requires.
+generate_dynamic_reconfigure_options(cfg/Leg.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES yamabico_leg_core
   CATKIN_DEPENDS message_runtime roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs
                  visualization_msgs tf2_ros pluginlib diagnostic_msgs diagnostic_updater
+                 dynamic_reconfigure
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -106,13 +111,14 @@ add_library(yamabico_leg_ros
   src/ros/path_visualizer.cpp
   src/ros/leg_publishers.cpp
   src/ros/leg_diagnostics.cpp
+  src/ros/leg_reconfigure.cpp
   src/ros/leg_node.cpp
   src/ros/master_watch.cpp
   src/ros/ros_parameters.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
-add_dependencies(yamabico_leg_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(yamabico_leg_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(leg_node src/ros/leg_node_main.cpp)
 target_link_libraries(leg_node yamabico_leg_ros)
@@ -169,6 +175,7 @@ if(CATKIN_ENABLE_TESTING)
     test_leg_engine_properties
     test_hostile_inputs
     test_velocity_and_stop
+    test_reconfigure
   )
   # The engine's units (test/core/engine/), one test each.
   set(YAMABICO_ENGINE_TESTS

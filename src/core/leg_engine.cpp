@@ -180,6 +180,42 @@ ExecuteResult LegEngine::execute(const ControlCommand& command) {
   return result;
 }
 
+ExecuteResult LegEngine::reconfigure(const LegParameters& next) {
+  const LegParameters& now = units_->parameters;
+  ExecuteResult result;
+  const char* fixed = next.tread != now.tread                   ? "tread"
+                      : next.wheel_radius != now.wheel_radius   ? "wheel_radius"
+                      : next.control_rate != now.control_rate   ? "control_rate"
+                      : next.fifo_capacity != now.fifo_capacity ? "fifo_capacity"
+                                                                : nullptr;
+  if (fixed != nullptr) {
+    result.message = std::string(fixed) + " cannot change at run time";
+    return result;
+  }
+  result.message = next.validate();
+  if (!result.message.empty()) return result;
+  staged_ = next;
+  result.success = true;
+  return result;
+}
+
+void LegEngine::applyStaged() {
+  if (!staged_) return;
+  EngineUnits& u = *units_;
+  LegParameters& p = u.parameters;
+  p.max_wheel_speed = staged_->max_wheel_speed;
+  p.acceleration = staged_->acceleration;
+  p.transient = staged_->transient;
+  p.stop_deceleration = staged_->stop_deceleration;
+  p.cmd_vel_timeout = staged_->cmd_vel_timeout;
+  p.cmd_vel_preempts = staged_->cmd_vel_preempts;
+  p.brain_timeout = staged_->brain_timeout;
+  // The condition model is built from u.parameters for every piece, so it and the profiler
+  // change at the same instant.
+  u.profiler.setDefaults(p.acceleration, p.transient);
+  staged_.reset();
+}
+
 void LegEngine::tick(double time) {
   EngineUnits& u = *units_;
   std::string error;
@@ -201,6 +237,7 @@ void LegEngine::tick(double time) {
   u.measured.vr = reading.right_velocity * r;
   u.measured.vl = reading.left_velocity * r;
   u.log.release(time + kSameInstant);
+  applyStaged();
 
   // Status at the tick, before planning latches anything for commands that start later in it.
   u.status = u.measuredStatus();

@@ -82,7 +82,9 @@ ControlLoop::ControlLoop(const NodeOptions& options)
       period_(options.leg.controlPeriod()),
       rates_(options.status_rate, options.odom_rate, options.path_rate),
       prediction_(options.prediction_min_interval, period_),
-      diagnostics_(diagnosticsBase(options), period_) {}
+      diagnostics_(diagnosticsBase(options), period_),
+      status_rate_(options.status_rate),
+      odom_rate_(options.odom_rate) {}
 
 ControlLoop::~ControlLoop() { stop(); }
 
@@ -252,6 +254,24 @@ void ControlLoop::OnLoop::emergencyStop(bool engaged) {
 }
 
 void ControlLoop::OnLoop::activity() { loop_.engine_->activity(loop_.clock_->lateness(0.0)); }
+
+// Runtime settings (doc/contract.md 7.3).
+core::ExecuteResult ControlLoop::OnLoop::reconfigure(const core::LegParameters& next,
+                                                     double status_rate, double odom_rate) {
+  core::ExecuteResult result = loop_.engine_->reconfigure(next);
+  if (!result.success) return result;
+  loop_.prediction_.markStale();  // the limits change the path of what is queued
+  if (status_rate != loop_.status_rate_) {
+    loop_.rates_.status = RateGate(status_rate);
+    loop_.status_rate_ = status_rate;
+  }
+  if (odom_rate != loop_.odom_rate_) {
+    loop_.rates_.odometry = RateGate(odom_rate);
+    loop_.odom_rate_ = odom_rate;
+    loop_.diagnostics_.setOdomRate(odom_rate);
+  }
+  return result;
+}
 
 // ---------------------------------------------------------------------------------------------
 // The control thread

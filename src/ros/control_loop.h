@@ -141,6 +141,8 @@ class ControlLoop {
   bool timing_reset_ = false;
   DiagnosticsWindow diagnostics_;  // /diagnostics, once a second
   bool brain_timed_out_ = false;   // a brain timeout stopped the leg; no command since
+  double status_rate_;             // Hz, of rates_.status (runtime settings)
+  double odom_rate_;               // Hz, of rates_.odometry
 
   RequestQueue requests_;  // any thread -> control thread
   std::atomic<bool> running_{false};
@@ -164,6 +166,12 @@ class ControlLoop::OnLoop {
   void emergencyStop(bool engaged);
   // Input from a client (the brain watchdog); the instant of the execute() calls that follow.
   void activity();
+  // Runtime settings (doc/contract.md 7.3): the engine's motion limits and timeouts from `next`
+  // (LegEngine::reconfigure: applied at the next tick), and the status and odometry rates at
+  // once (their gates start again: the next tick publishes). On a refused `next` nothing
+  // changes and the result says why.
+  core::ExecuteResult reconfigure(const core::LegParameters& next, double status_rate,
+                                  double odom_rate);
 
  private:
   friend class ControlLoop;

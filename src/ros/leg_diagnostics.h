@@ -74,6 +74,8 @@ class DiagnosticsWindow {
   }
   void skipped(uint64_t ticks) { skipped_ += ticks; }
   void odometry() { ++odom_samples_; }
+  // The configured odometry rate changed (runtime settings).
+  void setOdomRate(double rate) { base_.odom_rate = rate; }
   // The driver's state after a tick: `fault` when it failed.
   void driver(const std::optional<std::string>& fault);
 

@@ -22,6 +22,9 @@ bool LegNode::start(std::string* error) {
   publish_queue_.setByteBudget(kTickOutputQueueBudget, tickOutputBytes, absorbTickOutput);
   publish_queue_.start([this](TickOutput& output) { publishers_->publish(output); }, "leg_publish");
   control_loop_->start(&publish_queue_);
+  reconfigure_ = std::make_unique<LegReconfigure>(private_nh_, options_, control_loop_.get(),
+                                                  publishers_.get());
+  reconfigure_->start();
   master_watch_.start();  // everything is advertised now
   started_ = true;
   return true;
@@ -31,6 +34,7 @@ void LegNode::stop() {
   if (!started_) return;
   started_ = false;
   master_watch_.stop();
+  reconfigure_.reset();  // no callback reaches the control loop from here on
   const bool aborted = control_loop_->stop();
   interface_->shutdown();
   publish_queue_.stop();

@@ -5,6 +5,7 @@
 //   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock
 //                    --- TickOutputQueue (HandoffQueue<TickOutput>) --->
 //   publish thread   LegPublishers  messages, tf, /clock; PathVisualizer: leg/path, leg/markers
+//   spinner threads  LegReconfigure dynamic_reconfigure -> ControlLoop::call(), LegPublishers
 //   master_watch     MasterWatch    re-registers topics and services after a master restart
 //
 // Classes: LegNode. Threads: the main thread only (start(), stop(), the destructor).
@@ -18,6 +19,7 @@
 #include "control_loop.h"
 #include "leg_interface.h"
 #include "leg_publishers.h"
+#include "leg_reconfigure.h"
 #include "master_watch.h"
 #include "node_options.h"
 #include "tick_output.h"
@@ -51,6 +53,7 @@ class LegNode {
   std::unique_ptr<LegPublishers> publishers_;
   TickOutputQueue publish_queue_;
   std::unique_ptr<LegInterface> interface_;
+  std::unique_ptr<LegReconfigure> reconfigure_;  // after the control loop starts
   MasterWatch master_watch_;
 };
 

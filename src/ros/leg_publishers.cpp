@@ -15,6 +15,7 @@ namespace yamabico_leg {
 LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
                              bool publish_joint_states, const ros::Publisher& clock_publisher)
     : options_(options),
+      publish_tf_(options.publish_tf),
       clock_publisher_(clock_publisher),
       // Replies must never be dropped: a deep publisher queue (roscpp drops the oldest message
       // of a subscriber link beyond it) and, for the subscriber, a deep queue too (README, "A
@@ -29,6 +30,8 @@ LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
   }
   if (options.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 }
+
+void LegPublishers::setPublishTf(bool enabled) { publish_tf_ = enabled; }
 
 void LegPublishers::setTimeOrigin(const TimeOrigin& origin) {
   origin_ = origin;
@@ -56,7 +59,9 @@ void LegPublishers::publish(TickOutput& output) {
     odom_publisher_.publish(toOdometry(status, options_.leg.tread, stamp, frame,
                                        options_.base_frame, options_.pose_covariance,
                                        options_.twist_covariance));
-    if (tf_broadcaster_) {
+    if (publish_tf_) {
+      // Advertised on the first transform when ~publish_tf was false at start.
+      if (!tf_broadcaster_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
       tf_broadcaster_->sendTransform(toTransform(status, stamp, frame, options_.base_frame));
     }
   }

@@ -5,9 +5,10 @@
 //
 // Classes: LegPublishers. Threads: built (advertising every topic) on the main thread, which
 // also sets the time origin before the publish thread starts; publish() on the publish thread
-// (`leg_publish`, the consumer of the TickOutputQueue) only.
+// (`leg_publish`, the consumer of the TickOutputQueue) only; setPublishTf() from any thread.
 #pragma once
 
+#include <atomic>
 #include <memory>
 
 #include <ros/node_handle.h>
@@ -34,16 +35,20 @@ class LegPublishers {
 
   // Publish thread: every message of `output`, in the order of its fields.
   void publish(TickOutput& output);
+  // Any thread (runtime settings, doc/contract.md 7.3): broadcast odom -> base from the next
+  // odometry on, or not.
+  void setPublishTf(bool enabled);
 
  private:
   const NodeOptions& options_;
+  std::atomic<bool> publish_tf_;
   TimeOrigin origin_;
   ros::Publisher clock_publisher_;
   ros::Publisher reply_publisher_;
   ros::Publisher status_publisher_;
   ros::Publisher odom_publisher_;
   ros::Publisher joint_state_publisher_;
-  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // publish thread (once made)
   PathVisualizer path_visualizer_;
   LegDiagnostics diagnostics_;
 };

@@ -118,6 +118,15 @@ class LegEngine {
   // The WARNs of events that have happened (released like replies), in order.
   std::vector<EngineNotice> takeNotices();
 
+  // Runtime settings (doc/contract.md 7.3): `next` replaces max_wheel_speed, acceleration,
+  // transient, stop_deceleration, cmd_vel_timeout, cmd_vel_preempts and brain_timeout. Checked
+  // at once (validate(); the geometry, control_rate and fifo_capacity cannot change: an error
+  // and nothing changes), applied at the start of the next tick() before it plans: the timeouts
+  // from that instant, the motion limits from the next transient that starts (a command start,
+  // an `and stop` brake, a Twist, a stop, a timeout); the transient under way keeps its own
+  // acceleration. A second call before that tick replaces the first. No reply.
+  ExecuteResult reconfigure(const LegParameters& next);
+
   // Replies made since the last call, in order.
   std::vector<Reply> takeReplies();
 
@@ -158,7 +167,10 @@ class LegEngine {
   // and writes the new profile to the driver.
   void replanFrom(double time, const PathState& pose);
   void writeProfile();
-  double request_time_ = 0.0;  // of the requests being taken (activity())
+  // The settings staged by reconfigure() into the parameters and the profiler's defaults.
+  void applyStaged();
+  std::optional<LegParameters> staged_;  // reconfigure() until the next tick
+  double request_time_ = 0.0;            // of the requests being taken (activity())
   // The units (include/yamabico_leg/core/engine/): copied whole by predictPath.
   std::unique_ptr<engine::EngineUnits> units_;
   WheelInterface* driver_;

@@ -39,6 +39,12 @@ class TransientProfiler {
 
   double acceleration() const { return acceleration_; }
   TransientMode mode() const { return mode_; }
+  // The acceleration and mode of the transients that start from now on (runtime settings,
+  // doc/contract.md 7.3). The transient under way keeps its own per-wheel accelerations.
+  void setDefaults(double acceleration, TransientMode mode) {
+    acceleration_ = acceleration;
+    mode_ = mode;
+  }
 
  private:
   struct Wheel {
