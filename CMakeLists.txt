@@ -272,12 +272,18 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_leg_diagnostics yamabico_leg_ros yaml-cpp GTest::gtest_main)
   target_compile_definitions(test_leg_diagnostics PRIVATE
     PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # cfg/Leg.cfg against the parameter schema, and the runtime settings' checks (no master).
+  yamabico_require_test_files(test/ros/test_leg_config_schema.cpp)
+  catkin_add_gtest(test_leg_config_schema test/ros/test_leg_config_schema.cpp)
+  target_include_directories(test_leg_config_schema PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(test_leg_config_schema yamabico_leg_ros GTest::gtest_main)
+  add_dependencies(test_leg_config_schema ${PROJECT_NAME}_gencfg)
   # DriverTap's checks of the readings of any plugin, against a fake WheelDriver (no master).
   yamabico_require_test_files(test/ros/test_driver_tap.cpp)
   catkin_add_gtest(test_driver_tap test/ros/test_driver_tap.cpp)
   target_link_libraries(test_driver_tap yamabico_leg_ros)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
-          joint_topic_driver joint_state_faults fast_clock diagnostics safety)
+          joint_topic_driver joint_state_faults fast_clock diagnostics safety reconfigure)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
