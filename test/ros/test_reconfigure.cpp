@@ -3,8 +3,10 @@
 // keeps its acceleration), status_rate and publish_tf at once, refused values logged with the
 // settings in force answered. Ideal simulator, wall time; expected values by hand (defaults:
 // acceleration 0.5 m/s^2, period 0.01 s).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -131,20 +133,28 @@ TEST_F(Reconfigure, MotionLimitsApplyFromTheNextTransient) {
   const ros::Time t1 = leg.reply(ids[1], Reply::STARTED).header.stamp;
   EXPECT_NEAR(seconds(t1, t0), 4.5, 1e-6);
   int ramp = 0, ramp_after_change = 0, deceleration = 0;
+  double ramp_error = 0.0, deceleration_error = 0.0;
   for (const LegStatus& s : leg.statuses()) {
     const double t = seconds(s.header.stamp, t0);
     if (t > 0.0 && t < 1.0) {  // the first ramp: v = 0.5 t throughout
       EXPECT_NEAR(s.vr, 0.5 * t, kSlope) << "ramp at t0 + " << t;
+      ramp_error = std::max(ramp_error, std::abs(s.vr - 0.5 * t));
       ++ramp;
       if (s.header.stamp > at_change.header.stamp) ++ramp_after_change;
     }
     const double d = seconds(s.header.stamp, t1);
     if (d > 0.0 && d < 1.2) {  // the second command's transient: 0.5 - 0.25 d
       EXPECT_NEAR(s.vr, 0.5 - 0.25 * d, kSlope) << "deceleration at t1 + " << d;
+      deceleration_error = std::max(deceleration_error, std::abs(s.vr - (0.5 - 0.25 * d)));
       EXPECT_NEAR(s.vl, s.vr, 1e-9);
       ++deceleration;
     }
   }
+  std::printf(
+      "changed at vr %.3f (t0 + %.3f s); ramp: %d statuses (%d after the change), max |vr - 0.5 t| "
+      "%.2g; t1 - t0 = %.6f s; deceleration: %d statuses, max |vr - (0.5 - 0.25 d)| %.2g\n",
+      at_change.vr, seconds(at_change.header.stamp, t0), ramp, ramp_after_change, ramp_error,
+      seconds(t1, t0), deceleration, deceleration_error);
   EXPECT_GT(ramp, 80);
   EXPECT_GT(ramp_after_change, 10) << "statuses of the ramp after the change";
   EXPECT_GT(deceleration, 100);
@@ -154,7 +164,6 @@ TEST_F(Reconfigure, MotionLimitsApplyFromTheNextTransient) {
 // status_rate 5 Hz: leg/status at 0.2 s intervals from the next tick on; 100 Hz again after.
 TEST_F(Reconfigure, StatusRateAppliesAtOnce) {
   EXPECT_EQ(number(reconfigure({{"status_rate", 5.0}}), "status_rate"), 5.0);
-  const ros::WallTime changed = ros::WallTime::now();
   const std::size_t before = leg.statuses().size();
   sleepWall(2.1);
   const std::vector<LegStatus> all = leg.statuses();
@@ -170,9 +179,10 @@ TEST_F(Reconfigure, StatusRateAppliesAtOnce) {
   for (std::size_t i = first; i < after.size(); ++i) {
     EXPECT_NEAR(seconds(after[i].header.stamp, after[i - 1].header.stamp), 0.2, 1e-6);
   }
+  std::printf("status_rate 5: %zu statuses at the old rate after the change, then %zu in 2.1 s\n",
+              first - 1, after.size() - first);
   EXPECT_GE(after.size() - first, 8u);
   EXPECT_LE(after.size() - first, 11u);
-  (void)changed;
 }
 
 // publish_tf false: no odom -> base_link transform while odom goes on; true: back.
@@ -182,6 +192,7 @@ TEST_F(Reconfigure, PublishTfAppliesAtOnce) {
   sleepWall(0.3);  // what was handed to the publish thread before
   const int tf = seen->tf, odom = seen->odom;
   sleepWall(1.0);
+  std::printf("publish_tf false: %d tf, %d odom in 1 s\n", seen->tf - tf, seen->odom - odom);
   EXPECT_EQ(seen->tf - tf, 0) << "tf after publish_tf false";
   EXPECT_GT(seen->odom - odom, 50) << "odom goes on (100 Hz)";
   reconfigure({}, {{"publish_tf", true}});
