@@ -22,7 +22,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_message_files(FILES LegStatus.msg Reply.msg TerminatingCondition.msg MotionCommand.msg)
-add_service_files(FILES Get.srv Update.srv SetInterval.srv ResetInterval.srv Execute.srv)
+add_service_files(FILES Get.srv Update.srv SetInterval.srv ResetInterval.srv Execute.srv
+                  GetReplies.srv)
 generate_messages(DEPENDENCIES std_msgs)
 # leg_node's runtime settings (doc/contract.md 7.3): yamabico_leg/LegConfig.h. Before
 # catkin_package(), as the macro requires.
@@ -110,6 +111,7 @@ add_library(yamabico_leg_ros
   src/ros/leg_interface.cpp
   src/ros/path_visualizer.cpp
   src/ros/leg_publishers.cpp
+  src/ros/reply_history.cpp
   src/ros/leg_diagnostics.cpp
   src/ros/leg_reconfigure.cpp
   src/ros/leg_node.cpp
@@ -282,9 +284,13 @@ if(CATKIN_ENABLE_TESTING)
   yamabico_require_test_files(test/ros/test_driver_tap.cpp)
   catkin_add_gtest(test_driver_tap test/ros/test_driver_tap.cpp)
   target_link_libraries(test_driver_tap yamabico_leg_ros)
+  # ReplyHistory: the ring behind leg/replies, bounded in messages and bytes (no master).
+  yamabico_require_test_files(test/ros/test_reply_history.cpp)
+  catkin_add_gtest(test_reply_history test/ros/test_reply_history.cpp)
+  target_link_libraries(test_reply_history yamabico_leg_ros GTest::gtest_main)
   foreach(name services sequences odometry namespaces urdf_geometry driver_fault burst prediction
           joint_topic_driver joint_state_faults fast_clock diagnostics safety clock_jumps
-          control_gap joint_clock_jumps reconfigure)
+          control_gap joint_clock_jumps reconfigure late_replies)
     yamabico_require_test_files(test/ros/${name}.test test/ros/test_${name}.cpp)
     add_rostest_gtest(test_ros_${name} test/ros/${name}.test test/ros/test_${name}.cpp)
     target_include_directories(test_ros_${name} PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)

@@ -36,6 +36,7 @@ right_wheel_joint: right_wheel_joint  # URDF joint name, for sensor_msgs/JointSt
 driver: yamabico_leg/KinematicSimulator  # pluginlib class of the yamabico_leg::WheelDriver
 path_rate: 2.0                    # Hz, leg/path and leg/markers
 path_max_poses: 20000             # travelled poses kept in leg/path (oldest dropped)
+reply_history: 10000              # replies kept for leg/replies (oldest dropped; 16 MiB at most)
 prediction_horizon: 60.0          # s, how far ahead the predicted path of the queue goes
 prediction_step: 0.05             # s, time step of the predicted path
 prediction_min_interval: 0.2      # s of robot time between two predictions at most

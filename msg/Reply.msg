@@ -8,6 +8,7 @@ uint8 VALUE=5       # the answer to a get (variable, value)
 uint8 SIGNAL=6      # an interval signal (variable: SSI or DDI, value: SS or DD at the signal)
 uint8 ERROR=7       # a rejected command (detail: the error message)
 
+uint64 seq          # 1, 2, ... per node run in publish order, no gaps (doc/contract.md 7.7)
 Header header       # stamp: the instant of the event (inside a control period)
 uint8 kind
 uint32 command_id   # the motion command it is about; 0 for control commands and errors

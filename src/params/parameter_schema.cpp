@@ -130,6 +130,8 @@ std::vector<ParameterSpec> buildSchema() {
   t.push_back(number("path_rate", 2.0, "Hz", 0.01, 1000.0, kNode, "leg/path and leg/markers"));
   t.push_back(integer("path_max_poses", 20000, "poses", 2, 10000000, kNode,
                       "travelled poses kept in leg/path (oldest dropped); a path needs two"));
+  t.push_back(integer("reply_history", 10000, "replies", 1, 1000000, kNode,
+                      "replies kept for leg/replies (oldest dropped; 16 MiB at most)"));
   t.push_back(number("prediction_horizon", 60.0, "s", 0.0, 600.0, kNode,
                      "how far ahead the predicted path of the queue goes; 0: no prediction"));
   t.push_back(number("prediction_step", 0.05, "s", 0.001, 10.0, kNode,
@@ -157,7 +159,8 @@ std::vector<ParameterSpec> buildSchema() {
   t.push_back(integer("simulator/encoder_ticks_per_rev", 0, "ticks", 0, 1000000000, kSimulator,
                       "encoder resolution; 0: exact angles"));
   t.push_back(number("simulator/left_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
-                     "fraction: true radius = wheel_radius * (1 + error); an error of at most 0.5 either way keeps "
+                     "fraction: true radius = wheel_radius * (1 + error); an error of at most 0.5 "
+                     "either way keeps "
                      "the quadrature's tolerance meaningful"));
   t.push_back(number("simulator/right_radius_error", 0.0, "", -0.5, 0.5, kSimulator,
                      "fraction, the same for the right wheel"));

@@ -10,6 +10,7 @@
 #include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Get.h"
+#include "yamabico_leg/GetReplies.h"
 #include "yamabico_leg/ResetInterval.h"
 #include "yamabico_leg/SetInterval.h"
 #include "yamabico_leg/Update.h"
@@ -137,13 +138,26 @@ void LegInterface::serve(ros::NodeHandle& nh, const std::string& name,
   services_.push_back(nh.advertiseService(name, handler));
 }
 
-LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop)
+LegInterface::LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop,
+                           const ReplyHistory* replies)
     : loop_(loop) {
   using Kind = core::ControlCommand::Kind;
   command_subscriber_ = nh.subscribe("leg/command", 100000, &LegInterface::onCommand, this,
                                      ros::TransportHints().tcpNoDelay());
   command_text_subscriber_ = nh.subscribe("leg/command_text", 10000, &LegInterface::onCommandText,
                                           this, ros::TransportHints().tcpNoDelay());
+
+  // leg/replies (doc/contract.md 7.7): from the history, on the spinner thread; the control loop
+  // is not involved (a stalled loop does not hold it up).
+  const boost::function<bool(GetReplies::Request&, GetReplies::Response&)> get_replies =
+      [replies](GetReplies::Request& request, GetReplies::Response& response) {
+        ReplyHistory::Since since = replies->since(request.since);
+        response.replies = std::move(since.replies);
+        response.oldest = since.oldest;
+        response.newest = since.newest;
+        return true;
+      };
+  services_.push_back(nh.advertiseService("leg/replies", get_replies));
 
   serve<Execute::Request, Execute::Response>(
       nh, "leg/execute",

@@ -4,7 +4,7 @@
 //
 // Classes: LegInterface. Threads: built (subscribing and advertising) and shut down on the main
 // thread; its callbacks run on the spinner threads (ros::AsyncSpinner) and touch nothing but the
-// ControlLoop's post() / call().
+// ControlLoop's post() / call(), and leg/replies the ReplyHistory.
 #pragma once
 
 #include <functional>
@@ -20,6 +20,7 @@
 #include <std_msgs/String.h>
 
 #include "control_loop.h"
+#include "reply_history.h"
 #include "yamabico_leg/MotionCommand.h"
 #include "yamabico_leg/core/leg_engine.h"
 
@@ -29,7 +30,9 @@ class LegInterface {
  public:
   // Subscribes leg/command and leg/command_text and advertises the leg/* services on `nh`, and
   // the node-private ~loop_statistics on `private_nh`.
-  LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop);
+  // leg/replies is served from `replies` (doc/contract.md 7.7), not through the control loop.
+  LegInterface(ros::NodeHandle& nh, ros::NodeHandle& private_nh, ControlLoop* loop,
+               const ReplyHistory* replies);
   ~LegInterface() { shutdown(); }
   LegInterface(const LegInterface&) = delete;
   LegInterface& operator=(const LegInterface&) = delete;

@@ -15,7 +15,8 @@ bool LegNode::start(std::string* error) {
   if (!control_loop_->load(nh_, private_nh_, error)) return false;
   publishers_ = std::make_unique<LegPublishers>(
       nh_, options_, !control_loop_->driverProvidesJointStates(), control_loop_->clockPublisher());
-  interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get());
+  interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get(),
+                                              &publishers_->replyHistory());
   // Engine time 0 is now (loading the plugin took a while); the publish thread first, as it
   // receives what the control thread hands off from its first tick.
   publishers_->setTimeOrigin(control_loop_->restartClock());

@@ -23,6 +23,7 @@ LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
       reply_publisher_(nh.advertise<Reply>("leg/reply", 100000)),
       status_publisher_(nh.advertise<LegStatus>("leg/status", 10)),
       odom_publisher_(nh.advertise<nav_msgs::Odometry>("odom", 50)),
+      reply_history_(static_cast<std::size_t>(options.reply_history)),
       path_visualizer_(nh, options.odom_frame, options.path_max_poses),
       diagnostics_(nh, ros::NodeHandle("~"), options.driver) {
   if (publish_joint_states) {
@@ -47,7 +48,11 @@ void LegPublishers::publish(TickOutput& output) {
     clock_publisher_.publish(clock);
   }
   for (const core::Reply& reply : output.replies) {
-    reply_publisher_.publish(toRos(reply, origin_.stamp(reply.time), frame));
+    // seq in publish order, 1, 2, ... (doc/contract.md 7.7): kept before it is published, so that
+    // a client that sees it on leg/reply finds every earlier one in leg/replies.
+    const Reply msg = toRos(reply, origin_.stamp(reply.time), frame, ++reply_seq_);
+    reply_history_.add(msg);
+    reply_publisher_.publish(msg);
   }
   if (output.status) {
     status_publisher_.publish(

@@ -18,6 +18,7 @@
 #include "leg_diagnostics.h"
 #include "node_options.h"
 #include "path_visualizer.h"
+#include "reply_history.h"
 #include "tick_output.h"
 #include "time_origin.h"
 
@@ -39,6 +40,8 @@ class LegPublishers {
   // Any thread (runtime settings, doc/contract.md 7.3): broadcast odom -> base from the next
   // odometry on, or not.
   void setPublishTf(bool enabled);
+  // Any thread: the replies published, for leg/replies (doc/contract.md 7.7).
+  const ReplyHistory& replyHistory() const { return reply_history_; }
 
  private:
   const NodeOptions& options_;
@@ -49,6 +52,8 @@ class LegPublishers {
   ros::Publisher status_publisher_;
   ros::Publisher odom_publisher_;
   ros::Publisher joint_state_publisher_;
+  uint64_t reply_seq_ = 0;  // publish thread: the seq of the last reply published
+  ReplyHistory reply_history_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // publish thread (once made)
   PathVisualizer path_visualizer_;
   LegDiagnostics diagnostics_;

@@ -97,7 +97,8 @@ core::Twist fromRos(const geometry_msgs::Twist& msg) {
   return twist;
 }
 
-Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame) {
+Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame,
+            uint64_t seq) {
   static_assert(Reply::ACCEPTED == static_cast<uint8_t>(core::Reply::Kind::kAccepted), "");
   static_assert(Reply::STARTED == static_cast<uint8_t>(core::Reply::Kind::kStarted), "");
   static_assert(Reply::TERMINATED == static_cast<uint8_t>(core::Reply::Kind::kTerminated), "");
@@ -107,6 +108,7 @@ Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string&
   static_assert(Reply::SIGNAL == static_cast<uint8_t>(core::Reply::Kind::kSignal), "");
   static_assert(Reply::ERROR == static_cast<uint8_t>(core::Reply::Kind::kError), "");
   Reply msg;
+  msg.seq = seq;
   msg.header.stamp = stamp;
   msg.header.frame_id = frame;
   msg.kind = static_cast<uint8_t>(reply.kind);

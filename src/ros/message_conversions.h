@@ -38,7 +38,9 @@ bool isFinalReply(uint8_t kind);
 
 // Leg status and replies. `frame` is the odom frame the status is expressed in.
 LegStatus toRos(const core::LegVariables& status, const ros::Time& stamp, const std::string& frame);
-Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame);
+// `seq`: its place in the node's publish order (doc/contract.md 7.7).
+Reply toRos(const core::Reply& reply, const ros::Time& stamp, const std::string& frame,
+            uint64_t seq);
 core::LegVariables fromRos(const LegStatus& status);
 // cmd_vel (doc/contract.md 7.1): every field as it came (checked by the engine).
 core::Twist fromRos(const geometry_msgs::Twist& twist);

@@ -76,6 +76,7 @@ bool loadNodeOptions(const ros::NodeHandle& nh, const ros::NodeHandle& p, NodeOp
   o.driver = values.text("driver");
   o.path_rate = values.number("path_rate");
   o.path_max_poses = static_cast<int>(values.integer("path_max_poses"));
+  o.reply_history = static_cast<int>(values.integer("reply_history"));
   o.prediction_horizon = values.number("prediction_horizon");
   o.prediction_step = values.number("prediction_step");
   o.prediction_min_interval = values.number("prediction_min_interval");

@@ -30,6 +30,7 @@ struct NodeOptions {
   // Visualisation (README, "Node parameters beyond the table above").
   double path_rate = 2.0;                // Hz, leg/path and leg/markers
   int path_max_poses = 20000;            // travelled path kept (oldest dropped)
+  int reply_history = 10000;             // replies kept for leg/replies (doc/contract.md 7.7)
   double prediction_horizon = 60.0;      // s, predicted path of the queue
   double prediction_step = 0.05;         // s
   double prediction_min_interval = 0.2;  // s of robot time between two predictions

@@ -1,5 +1,6 @@
 // leg_cmd "<sequence>": sends a command sequence (README, "The command language") through
-// leg/execute, prints every reply on leg/reply as it comes, and waits for the final reply
+// leg/execute, prints every reply on leg/reply as it comes (in seq order, the gaps filled from
+// leg/replies: doc/contract.md 7.7), and waits for the final reply
 // (TERMINATED, CANCELLED or ABORTED) of every motion command it queued. Exit 0 when they all came;
 // 1 on a rejected text (the error is printed) or when the leg cannot be reached; 2 on bad usage.
 //
@@ -10,6 +11,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -21,6 +23,7 @@
 
 #include "message_conversions.h"
 #include "yamabico_leg/Execute.h"
+#include "yamabico_leg/GetReplies.h"
 #include "yamabico_leg/Reply.h"
 
 namespace {
@@ -39,52 +42,96 @@ void print(const yamabico_leg::Reply& r) {
   std::fflush(stdout);
 }
 
+// The replies on leg/reply merged with the ones leg/replies fills in (doc/contract.md 7.7), by
+// seq, printed in seq order from `first` on with no gap: the replies of our commands all have a
+// seq above the newest one published before our leg/execute (asked of leg/replies first), and a
+// reply that was published before our subscription connected, or lost on it, is in the history.
 class Client {
  public:
+  // Live: the subscription callback (spinner thread).
   void reply(const yamabico_leg::Reply::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (printing_) {
-      print(*msg);
-    } else {
-      early_.push_back(*msg);  // before the execute response: printed once we know our ids
-    }
-    if (yamabico_leg::isFinalReply(msg->kind)) finished_.insert(msg->command_id);
+    if (msg->seq >= next_) pending_.emplace(msg->seq, *msg);
     changed_.notify_all();
   }
 
-  // From now on print replies as they come; print the ones that came earlier.
-  void startPrinting() {
+  // Before the execute: replies with a seq up to `newest` are not ours (not printed).
+  void setNewest(uint64_t newest) {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& r : early_) print(r);
-    early_.clear();
-    printing_ = true;
+    next_ = newest + 1;
+    pending_.erase(pending_.begin(), pending_.lower_bound(next_));
   }
 
-  bool waitFor(const std::vector<uint32_t>& ids, double timeout) {
+  // Prints, in seq order, the replies from the first not yet printed on, filling the gaps from
+  // leg/replies (when `history` is valid): at once when a later seq came first, and every
+  // 0.5 s without news (the last replies may all have come before the subscription connected).
+  // Returns when every id in `ids` had its final reply.
+  bool waitFor(const std::vector<uint32_t>& ids, double timeout, ros::ServiceClient* history) {
     std::unique_lock<std::mutex> lock(mutex_);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    ros::WallTime last_fill = ros::WallTime::now();
+    bool fill = history != nullptr;  // once at start: our subscription may have connected late
     for (;;) {
+      while (!pending_.empty() && pending_.begin()->first == next_) {
+        const yamabico_leg::Reply& r = pending_.begin()->second;
+        print(r);
+        if (yamabico_leg::isFinalReply(r.kind)) finished_.insert(r.command_id);
+        pending_.erase(pending_.begin());
+        ++next_;
+      }
       bool all = true;
       for (uint32_t id : ids) all = all && finished_.count(id);
       if (all) return true;
       if (!ros::ok() || (timeout > 0.0 && ros::WallTime::now() > deadline)) return false;
+      if (history &&
+          (!pending_.empty() || ros::WallTime::now() - last_fill > ros::WallDuration(0.5))) {
+        fill = true;
+      }
+      if (fill) {
+        fill = false;
+        last_fill = ros::WallTime::now();
+        yamabico_leg::GetReplies srv;
+        srv.request.since = next_ - 1;
+        lock.unlock();
+        const bool called = history->call(srv);
+        lock.lock();
+        if (called) merge(srv.response);
+        continue;
+      }
       changed_.wait_for(lock, std::chrono::milliseconds(50));
     }
   }
 
  private:
+  void merge(const yamabico_leg::GetReplies::Response& response) {
+    if (response.oldest > next_ && !response.replies.empty()) {
+      std::fprintf(stderr,
+                   "leg_cmd: warning: replies %" PRIu64 "..%" PRIu64
+                   " were lost (beyond the node's reply_history)\n",
+                   next_, response.oldest - 1);
+      next_ = response.oldest;
+      pending_.erase(pending_.begin(), pending_.lower_bound(next_));
+    }
+    for (const auto& r : response.replies) {
+      if (r.seq >= next_) pending_.emplace(r.seq, r);  // a duplicate of a live one: kept once
+    }
+  }
+
   std::mutex mutex_;
   std::condition_variable changed_;
-  bool printing_ = false;
-  std::vector<yamabico_leg::Reply> early_;
+  uint64_t next_ = 1;                                // the seq to print next
+  std::map<uint64_t, yamabico_leg::Reply> pending_;  // received, not yet printed, by seq
   std::set<uint32_t> finished_;
 };
 
 int usage() {
   std::fprintf(stderr,
-               "usage: leg_cmd [--timeout SECONDS] (\"<command sequence>\" | --file FILE)\n"
+               "usage: leg_cmd [--timeout SECONDS] [--late-subscribe SECONDS]\n"
+               "               (\"<command sequence>\" | --file FILE)\n"
                "  sends the sequence through leg/execute and prints the replies until every\n"
-               "  queued motion command has its final reply (timeout 0: wait forever)\n");
+               "  queued motion command has its final reply (timeout 0: wait forever);\n"
+               "  --late-subscribe (tests): subscribe to leg/reply only this long after the\n"
+               "  execute, the replies before come from leg/replies\n");
   return 2;
 }
 
@@ -96,9 +143,12 @@ int main(int argc, char** argv) {
   std::string text;
   bool have_text = false;
   double timeout = 0.0;
+  double late_subscribe = 0.0;  // s after the execute; 0: subscribe before it
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--timeout" && i + 1 < args.size()) {
       timeout = std::atof(args[++i].c_str());
+    } else if (args[i] == "--late-subscribe" && i + 1 < args.size()) {
+      late_subscribe = std::atof(args[++i].c_str());
     } else if (args[i] == "--file" && i + 1 < args.size()) {
       std::ifstream in(args[++i]);
       if (!in) {
@@ -122,8 +172,12 @@ int main(int argc, char** argv) {
 
   ros::NodeHandle nh;
   Client client;
-  ros::Subscriber sub = nh.subscribe("leg/reply", 100000, &Client::reply, &client,
-                                     ros::TransportHints().tcpNoDelay());
+  ros::Subscriber sub;
+  const auto subscribe = [&] {
+    sub = nh.subscribe("leg/reply", 100000, &Client::reply, &client,
+                       ros::TransportHints().tcpNoDelay());
+  };
+  if (late_subscribe <= 0.0) subscribe();
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
@@ -133,12 +187,23 @@ int main(int argc, char** argv) {
                  execute.getService().c_str());
     return 1;
   }
-  // Be connected to leg/reply before the leg makes the first reply.
+  // The newest seq before our execute (doc/contract.md 7.7): every reply of our commands comes
+  // after it. Without leg/replies (an older leg_node) only the live replies are printed.
+  ros::ServiceClient history = nh.serviceClient<yamabico_leg::GetReplies>("leg/replies");
+  bool have_history = history.waitForExistence(ros::Duration(2.0));
+  if (have_history) {
+    yamabico_leg::GetReplies newest;
+    newest.request.since = std::numeric_limits<uint64_t>::max();
+    have_history = history.call(newest);
+    if (have_history) client.setNewest(newest.response.newest);
+  }
+  // Be connected to leg/reply before the leg makes the first reply (fewer fills).
   const ros::WallTime connect_deadline = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (sub.getNumPublishers() == 0 && ros::WallTime::now() < connect_deadline && ros::ok()) {
+  while (late_subscribe <= 0.0 && sub.getNumPublishers() == 0 &&
+         ros::WallTime::now() < connect_deadline && ros::ok()) {
     ros::WallDuration(0.01).sleep();
   }
-  if (sub.getNumPublishers() == 0) {
+  if (late_subscribe <= 0.0 && sub.getNumPublishers() == 0 && !have_history) {
     std::fprintf(stderr, "leg_cmd: warning: not connected to %s; replies may be missed\n",
                  sub.getTopic().c_str());
   }
@@ -161,8 +226,11 @@ int main(int argc, char** argv) {
   }
   std::printf("\n");
   std::fflush(stdout);
-  client.startPrinting();
-  if (!client.waitFor(srv.response.ids, timeout)) {
+  if (late_subscribe > 0.0) {
+    ros::WallDuration(late_subscribe).sleep();
+    subscribe();
+  }
+  if (!client.waitFor(srv.response.ids, timeout, have_history ? &history : nullptr)) {
     std::fprintf(stderr, "leg_cmd: %s before every command had its final reply\n",
                  ros::ok() ? "timed out" : "interrupted");
     return 1;

@@ -161,7 +161,8 @@ TEST(Conversions, ReplyAndStatus) {
   reply.status.str = false;
   reply.status.command_id = 4;
   reply.status.queued = 2;
-  const Reply msg = toRos(reply, ros::Time(12.5), "odom");
+  const Reply msg = toRos(reply, ros::Time(12.5), "odom", 17);
+  EXPECT_EQ(msg.seq, 17u);
   EXPECT_EQ(msg.kind, Reply::SIGNAL);
   EXPECT_EQ(msg.command_id, 4u);
   EXPECT_EQ(msg.variable, "SSI");
