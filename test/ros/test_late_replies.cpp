@@ -197,7 +197,7 @@ TEST(LateReplies, LegCmdSubscribedAfterTheEndPrintsEveryReply) {
   // only 3 s after its execute returned: every reply is published before it connects.
   std::string out;
   const int status = run(std::string(LEG_CMD_EXECUTABLE) +
-                             " --timeout 60 --late-subscribe 3 'gostraight in 0.2 until SSO = 1 cm;"
+                             " --timeout 30 --late-subscribe 3 'gostraight in 0.2 until SSO = 1 cm;"
                              " gostraight in 0 until speed = 0'",
                          &out);
   EXPECT_EQ(status, 0) << out;

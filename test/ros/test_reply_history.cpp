@@ -73,12 +73,12 @@ TEST(ReplyHistory, TheMessageBoundEvictsTheOldest) {
 TEST(ReplyHistory, TheByteBoundEvictsTheOldest) {
   // A reply of this shape with a 1000-character detail is serialized in more than 1000 and less
   // than 1500 bytes (the detail, its length and the fixed fields of Reply and LegStatus, a few
-  // hundred bytes at most): a budget of 3500 bytes holds 2 of them, not 3.
+  // hundred bytes at most): a budget of 3000 bytes holds 2 of them (< 3000), not 3 (> 3000).
   const std::string detail(1000, 'x');
   const std::size_t one = ReplyHistory::replyBytes(makeReply(1, detail));
   ASSERT_GT(one, 1000u);
   ASSERT_LT(one, 1500u);
-  ReplyHistory history(100, 3500);
+  ReplyHistory history(100, 3000);
   for (uint64_t seq = 1; seq <= 5; ++seq) history.add(makeReply(seq, detail));
   EXPECT_EQ(history.size(), 2u);
   EXPECT_EQ(history.bytes(), 2 * one);
