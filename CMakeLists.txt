@@ -13,7 +13,7 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 set(YAMABICO_ROS_COMPONENTS
   roscpp rosgraph_msgs std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs urdf pluginlib diagnostic_msgs diagnostic_updater
-  dynamic_reconfigure)
+  dynamic_reconfigure actionlib actionlib_msgs)
 find_package(catkin REQUIRED COMPONENTS ${YAMABICO_ROS_COMPONENTS} message_generation)
 # Eigen: the kinematic simulator's 2-D displacements and rotations (in .cpp files only).
 find_package(Eigen3 REQUIRED)
@@ -24,7 +24,9 @@ find_package(nlohmann_json REQUIRED)
 add_message_files(FILES LegStatus.msg Reply.msg TerminatingCondition.msg MotionCommand.msg)
 add_service_files(FILES Get.srv Update.srv SetInterval.srv ResetInterval.srv Execute.srv
                   GetReplies.srv)
-generate_messages(DEPENDENCIES std_msgs)
+# leg/sequence (doc/contract.md 7.4).
+add_action_files(FILES ExecuteSequence.action)
+generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
 # leg_node's runtime settings (doc/contract.md 7.3): yamabico_leg/LegConfig.h. Before
 # catkin_package(), as the macro requires.
 generate_dynamic_reconfigure_options(cfg/Leg.cfg)
@@ -34,7 +36,7 @@ catkin_package(
   LIBRARIES yamabico_leg_core
   CATKIN_DEPENDS message_runtime roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs
                  visualization_msgs tf2_ros pluginlib diagnostic_msgs diagnostic_updater
-                 dynamic_reconfigure
+                 dynamic_reconfigure actionlib actionlib_msgs
 )
 
 # ---------------------------------------------------------------------------------------------

@@ -40,6 +40,8 @@
   <depend>pluginlib</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <!-- leg_node's runtime settings (cfg/Leg.cfg, doc/contract.md 7.3). -->
   <build_depend>dynamic_reconfigure</build_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
