@@ -83,9 +83,7 @@ ControlLoop::ControlLoop(const NodeOptions& options)
       period_(options.leg.controlPeriod()),
       rates_(options.status_rate, options.odom_rate, options.path_rate),
       prediction_(options.prediction_min_interval, period_),
-      diagnostics_(diagnosticsBase(options), period_),
-      status_rate_(options.status_rate),
-      odom_rate_(options.odom_rate) {}
+      diagnostics_(diagnosticsBase(options), period_) {}
 
 ControlLoop::~ControlLoop() { stop(); }
 
@@ -270,13 +268,9 @@ core::ExecuteResult ControlLoop::OnLoop::reconfigure(const core::LegParameters& 
   core::ExecuteResult result = loop_.engine_->reconfigure(next);
   if (!result.success) return result;
   loop_.prediction_.markStale();  // the limits change the path of what is queued
-  if (status_rate != loop_.status_rate_) {
-    loop_.rates_.status = RateGate(status_rate);
-    loop_.status_rate_ = status_rate;
-  }
-  if (odom_rate != loop_.odom_rate_) {
+  if (status_rate != loop_.rates_.status.rate()) loop_.rates_.status = RateGate(status_rate);
+  if (odom_rate != loop_.rates_.odometry.rate()) {
     loop_.rates_.odometry = RateGate(odom_rate);
-    loop_.odom_rate_ = odom_rate;
     loop_.diagnostics_.setOdomRate(odom_rate);
   }
   return result;

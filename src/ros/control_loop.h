@@ -148,8 +148,6 @@ class ControlLoop {
   bool timing_reset_ = false;
   DiagnosticsWindow diagnostics_;  // /diagnostics, once a second
   bool brain_timed_out_ = false;   // a brain timeout stopped the leg; no command since
-  double status_rate_;             // Hz, of rates_.status (runtime settings)
-  double odom_rate_;               // Hz, of rates_.odometry
 
   RequestQueue requests_;  // any thread -> control thread
   std::atomic<bool> running_{false};

@@ -104,7 +104,9 @@ using TickOutputQueue = HandoffQueue<TickOutput>;
 // above the control rate publish on every tick.
 class RateGate {
  public:
-  explicit RateGate(double rate) : interval_(1.0 / rate) {}
+  explicit RateGate(double rate) : rate_(rate), interval_(1.0 / rate) {}
+
+  double rate() const { return rate_; }  // Hz
 
   bool due(double t, double period) {
     if (t + 0.5 * period < next_) return false;
@@ -114,6 +116,7 @@ class RateGate {
   }
 
  private:
+  double rate_;
   double interval_;
   double next_ = 0.0;
 };

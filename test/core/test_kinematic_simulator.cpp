@@ -11,10 +11,13 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "wheel_segment_maker.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
+
+using testing_support::segment;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTread = 0.5;   // m
@@ -51,17 +54,6 @@ class KinematicSimulatorTest : public ::testing::Test {
     command.left_velocity = left;
     command.right_velocity = right;
     return command;
-  }
-  static WheelSegment segment(double start, double duration, double left, double right,
-                              double left_acceleration, double right_acceleration) {
-    WheelSegment s;
-    s.start = start;
-    s.duration = duration;
-    s.left_velocity = left;
-    s.right_velocity = right;
-    s.left_acceleration = left_acceleration;
-    s.right_acceleration = right_acceleration;
-    return s;
   }
   static void write(KinematicSimulator* sim, const WheelCommand& command) {
     std::string error;

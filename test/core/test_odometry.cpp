@@ -13,12 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "wheel_segment_maker.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/leg_engine.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
+
+using testing_support::segment;
 
 constexpr double kTread = 0.36;  // m (LegParameters default)
 constexpr double kR = 0.05;      // m, wheel radius
@@ -107,18 +110,6 @@ class RecordingDriver : public WheelInterface {
 
 class OdometryTest : public ::testing::Test {
  protected:
-  static WheelSegment segment(double start, double duration, double left, double right,
-                              double left_acceleration, double right_acceleration) {
-    WheelSegment s;
-    s.start = start;
-    s.duration = duration;
-    s.left_velocity = left;
-    s.right_velocity = right;
-    s.left_acceleration = left_acceleration;
-    s.right_acceleration = right_acceleration;
-    return s;
-  }
-
   // Runs an engine on `driver` at 100 Hz to `end`, recording the status after each tick.
   void runEngine(WheelInterface* driver, const std::string& text, double end,
                  const LegParameters& params = LegParameters()) {

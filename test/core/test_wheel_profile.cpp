@@ -6,22 +6,13 @@
 
 #include <cmath>
 #include <vector>
+#include "wheel_segment_maker.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
 
-WheelSegment segment(double start, double duration, double left, double right,
-                     double left_acceleration, double right_acceleration) {
-  WheelSegment s;
-  s.start = start;
-  s.duration = duration;
-  s.left_velocity = left;
-  s.right_velocity = right;
-  s.left_acceleration = left_acceleration;
-  s.right_acceleration = right_acceleration;
-  return s;
-}
+using testing_support::segment;
 
 void expectSetpoint(const WheelSetpoint& s, double left, double left_acceleration, double right,
                     double right_acceleration, double until) {
