@@ -252,6 +252,16 @@ inline void expectOneFinalEach(LegClient& leg, const std::vector<uint32_t>& ids)
   }
 }
 
+// After a fault: the leg still serves, exactly (a 5 cm `and stop` ends on SSO = 0.05 to 1e-9 m).
+// Adds the command's ids to `all_ids`.
+inline void expectStillServesExactly(LegClient& leg, std::vector<uint32_t>* all_ids) {
+  const auto r = leg.execute("gostraight in 0.2 until SSO = 0.05 and stop");
+  ASSERT_TRUE(r.success) << r.message;
+  all_ids->insert(all_ids->end(), r.ids.begin(), r.ids.end());
+  ASSERT_TRUE(leg.waitForFinal(r.ids, 20.0));
+  EXPECT_NEAR(leg.reply(r.ids[0], Reply::TERMINATED).status.sso, 0.05, 1e-9);
+}
+
 // Command `id` got a reply of `kind`.
 inline bool hasFinal(LegClient& leg, uint32_t id, uint8_t kind) {
   for (const auto& r : leg.repliesAbout(id)) {

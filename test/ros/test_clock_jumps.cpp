@@ -170,11 +170,7 @@ TEST(ClockJumps, BackAbortsAndGoesOnForwardIsAGap) {
   ASSERT_TRUE(leg.waitForRest(5.0));
 
   // --- Still serving, exactly.
-  r = leg.execute("gostraight in 0.2 until SSO = 0.05 and stop");
-  ASSERT_TRUE(r.success) << r.message;
-  all_ids.insert(all_ids.end(), r.ids.begin(), r.ids.end());
-  ASSERT_TRUE(leg.waitForFinal(r.ids, 20.0));
-  EXPECT_NEAR(leg.reply(r.ids[0], Reply::TERMINATED).status.sso, 0.05, 1e-9);
+  expectStillServesExactly(leg, &all_ids);
 
   expectOneFinalEach(leg, all_ids);
   EXPECT_TRUE(odom.allFinite());

@@ -55,11 +55,7 @@ TEST(ControlGap, AStallWhileMovingAbortsAndNeverOvershootsACondition) {
 
   // A stall at rest is no fault; the leg serves on, exactly.
   stall(pid, 1.0);
-  r = leg.execute("gostraight in 0.2 until SSO = 0.05 and stop");
-  ASSERT_TRUE(r.success) << r.message;
-  all_ids.insert(all_ids.end(), r.ids.begin(), r.ids.end());
-  ASSERT_TRUE(leg.waitForFinal(r.ids, 20.0));
-  EXPECT_NEAR(leg.reply(r.ids[0], Reply::TERMINATED).status.sso, 0.05, 1e-9);
+  expectStillServesExactly(leg, &all_ids);
 
   expectOneFinalEach(leg, all_ids);
   EXPECT_TRUE(odom.allFinite());
