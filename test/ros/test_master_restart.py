@@ -21,12 +21,14 @@ Writes a JUnit XML file (one testcase a step) and exits 1 on a failure.
 import math
 import os
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 from xml.sax.saxutils import escape, quoteattr
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from node_harness import free_port, wait_for_port  # noqa: E402
 
 REREGISTER_BOUND = 3.0  # s, doc/contract.md 8 "Master restart"
 
@@ -106,22 +108,6 @@ def odom_checks(log, restart):
         finite = finite and all(math.isfinite(v) for v in values)
         after += values[0] > restart
     return finite and seen > 0, after
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for_port(port, timeout):
-    end = time.time() + timeout
-    while time.time() < end:
-        with socket.socket() as s:
-            if s.connect_ex(("127.0.0.1", port)) == 0:
-                return True
-        time.sleep(0.05)
-    return False
 
 
 def main():
