@@ -2,15 +2,17 @@
 """The demo brain: drives leg_node through its public interface (doc/contract.md 5) only.
 
 Sends the paper's section 2.3 command sequences (config/sequences/NAME.leg) one after another
-through the leg/execute service, prints every reply from leg/reply, waits for the final reply of
-each queued command before the next sequence, and exits 0 when all are done (1 when a sequence is
+through the leg/execute service, prints every reply in seq order (from leg/reply, the gaps filled
+from leg/replies: none is missed, however late the subscription connects; doc/contract.md 7.7),
+waits for the final reply of each queued command before the next sequence, and exits 0 when all are done (1 when a sequence is
 rejected or a command is ABORTED). With ~output_dir set it also writes what it saw:
   ros_demo_path.png    the travelled path from leg/markers (transient parts in orange, an arrow
                        where each command began: the paper's Fig. 5)
   ros_demo_speeds.png  VR and VL over time from leg/status (the paper's Fig. 6)
 
 Parameters: ~sequence_dir, ~sequences (space-separated names), ~output_dir, ~pause (s between
-sequences), ~timeout (s per sequence, wall time), ~linger (wall s to stay up at the end; with
+sequences), ~timeout (s per sequence, wall time), ~late_subscribe (tests: subscribe to leg/reply
+only this many wall seconds after the first leg/execute; 0: before it), ~linger (wall s to stay up at the end; with
 ~output_dir, the file OUTPUT_DIR/.ros_demo_lingering exists meanwhile, so that a screenshot can be
 taken while rviz still shows the whole demo).
 """
@@ -23,7 +25,7 @@ import time
 import rospy
 from visualization_msgs.msg import MarkerArray
 from yamabico_leg.msg import LegStatus, Reply
-from yamabico_leg.srv import Execute
+from yamabico_leg.srv import Execute, GetReplies
 
 KINDS = ["ACCEPTED", "STARTED", "TERMINATED", "CANCELLED", "ABORTED", "VALUE", "SIGNAL", "ERROR"]
 FINAL = (Reply.TERMINATED, Reply.CANCELLED, Reply.ABORTED)
@@ -36,24 +38,60 @@ class Brain:
         self.statuses = []  # (t, vr, vl)
         self.markers = None
         self.t0 = 0.0
-        rospy.Subscriber("leg/reply", Reply, self.on_reply, queue_size=100000)
+        self.next_seq = None  # the seq of the next reply to print (set before the first execute)
+        self.early = {}  # seq -> reply that came before one with a smaller seq
+        self.progress = time.time()  # wall time of the last reply printed
+        self.history = None  # leg/replies
+        self.late_subscribe = float(rospy.get_param("~late_subscribe", 0.0))
+        if self.late_subscribe <= 0:
+            self.subscribe()
         rospy.Subscriber("leg/status", LegStatus, self.on_status, queue_size=1000)
         rospy.Subscriber("leg/markers", MarkerArray, self.on_markers, queue_size=2)
 
+    def subscribe(self):
+        rospy.Subscriber("leg/reply", Reply, self.on_reply, queue_size=100000)
+
     def on_reply(self, r):
         with self.lock:
-            line = "%10.3f %-10s #%-3d %s%s" % (
-                r.header.stamp.to_sec() - self.t0, KINDS[r.kind] if r.kind < 8 else r.kind,
-                r.command_id, ("%s = %.6g " % (r.variable, r.value)) if r.variable else "",
-                ("(%s)" % r.detail) if r.detail else "")
-            s = r.status
-            if r.kind in (Reply.STARTED, Reply.TERMINATED, Reply.ABORTED, Reply.SIGNAL):
-                line += "  XX=%.4f YY=%.4f DD=%.4f SS=%.4f VR=%.4f VL=%.4f" % (
-                    s.xx, s.yy, s.dd, s.ss, s.vr, s.vl)
-            print(line, flush=True)
-            if r.kind in FINAL:
-                self.finished[r.command_id] = r.kind
+            if self.next_seq is None or r.seq < self.next_seq:
+                return  # before our first command, or already printed (a filled gap)
+            self.early[r.seq] = r
+            while self.next_seq in self.early:
+                self.show(self.early.pop(self.next_seq))
+                self.next_seq += 1
+                self.progress = time.time()
             self.lock.notify_all()
+
+    def fill_gaps(self):
+        """Asks leg/replies for what leg/reply has not brought (yet) in seq order."""
+        with self.lock:
+            since = self.next_seq - 1
+        try:
+            response = self.history(since)
+        except rospy.ServiceException as e:
+            print("demo_brain: leg/replies: %s" % e, flush=True)
+            return
+        if response.oldest > since + 1:
+            print("demo_brain: replies %d to %d were evicted from the history (reply_history)" % (
+                since + 1, response.oldest - 1), flush=True)
+            with self.lock:
+                self.next_seq = max(self.next_seq, response.oldest)
+        for r in response.replies:
+            self.on_reply(r)
+
+    def show(self, r):
+        """Prints a reply (called in seq order, under the lock)."""
+        line = "%10.3f %-10s #%-3d %s%s" % (
+            r.header.stamp.to_sec() - self.t0, KINDS[r.kind] if r.kind < 8 else r.kind,
+            r.command_id, ("%s = %.6g " % (r.variable, r.value)) if r.variable else "",
+            ("(%s)" % r.detail) if r.detail else "")
+        s = r.status
+        if r.kind in (Reply.STARTED, Reply.TERMINATED, Reply.ABORTED, Reply.SIGNAL):
+            line += "  XX=%.4f YY=%.4f DD=%.4f SS=%.4f VR=%.4f VL=%.4f" % (
+                s.xx, s.yy, s.dd, s.ss, s.vr, s.vl)
+        print(line, flush=True)
+        if r.kind in FINAL:
+            self.finished[r.command_id] = r.kind
 
     def on_status(self, s):
         with self.lock:
@@ -64,13 +102,21 @@ class Brain:
             self.markers = m
 
     def wait_final(self, ids, timeout):
+        """Waits for the final replies of `ids`; a gap in seq, or no reply for 0.5 s, is filled
+        from leg/replies (the subscription may not be connected yet, or a reply is on its way)."""
         deadline = time.time() + timeout
-        with self.lock:
-            while not all(i in self.finished for i in ids):
+        while True:
+            with self.lock:
+                if all(i in self.finished for i in ids):
+                    return True
                 if rospy.is_shutdown() or time.time() > deadline:
                     return False
                 self.lock.wait(0.1)
-        return True
+                stalled = self.early or time.time() - self.progress > 0.5
+            if stalled:
+                self.fill_gaps()
+                with self.lock:
+                    self.progress = time.time()
 
     def run(self):
         sequence_dir = rospy.get_param("~sequence_dir")
@@ -80,10 +126,15 @@ class Brain:
         output_dir = rospy.get_param("~output_dir", "")
         rospy.wait_for_service("leg/execute", timeout=30.0)
         execute = rospy.ServiceProxy("leg/execute", Execute)
+        rospy.wait_for_service("leg/replies", timeout=30.0)
+        self.history = rospy.ServiceProxy("leg/replies", GetReplies)
         while rospy.Time.now().is_zero() and not rospy.is_shutdown():
             time.sleep(0.01)  # simulated time: wait for the first /clock
         self.t0 = rospy.Time.now().to_sec()
-        time.sleep(0.5)  # be connected to leg/reply before the first reply
+        # Every reply of our commands has a seq above the newest one published before them.
+        newest = self.history(2**64 - 1).newest
+        with self.lock:
+            self.next_seq = newest + 1
         ok = True
         for name in names:
             path = os.path.join(sequence_dir, name + ".leg")
@@ -94,6 +145,9 @@ class Brain:
                 if line.strip() and not line.strip().startswith("#"):
                     print("   > " + line.strip(), flush=True)
             response = execute(text)
+            if self.late_subscribe > 0:
+                threading.Timer(self.late_subscribe, self.subscribe).start()
+                self.late_subscribe = 0.0
             if not response.success:
                 print("demo_brain: %s rejected: %s" % (name, response.message), flush=True)
                 ok = False

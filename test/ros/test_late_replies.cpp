@@ -2,6 +2,7 @@
 // after its commands have ended gets all their replies from leg/replies, seq 1, 2, ... with no
 // gap; and leg_cmd prints every final reply although its subscription connects late (wall time).
 #include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -203,6 +204,42 @@ TEST(LateReplies, LegCmdSubscribedAfterTheEndPrintsEveryReply) {
   EXPECT_EQ(status, 0) << out;
   EXPECT_NE(out.find("accepted: 2 motion command(s)"), std::string::npos) << out;
   EXPECT_EQ(kinds(out), "ACCEPTED ACCEPTED STARTED TERMINATED STARTED TERMINATED ") << out;
+}
+
+// The demo brain (scripts/demo_brain.py) too: it subscribes 3 s after its leg/execute, when every
+// reply is out, and prints them all in order from leg/replies.
+TEST(LateReplies, DemoBrainSubscribedAfterTheEndPrintsEveryReply) {
+  ASSERT_TRUE(ros::service::waitForService("leg/replies", ros::Duration(30.0)));
+  char dir[] = "/tmp/yamabico_leg_late_brain.XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string sequence = std::string(dir) + "/late.leg";
+  FILE* f = fopen(sequence.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  fputs("gostraight in 0.2 until SSO = 1 cm\ngostraight in 0 until speed = 0\n", f);
+  fclose(f);
+  std::string out;
+  const int status = run(std::string("python3 ") + DEMO_BRAIN_SCRIPT +
+                             " __name:=late_brain _sequence_dir:=" + dir +
+                             " _sequences:=late _pause:=0 _timeout:=30 _late_subscribe:=3",
+                         &out);
+  EXPECT_EQ(status, 0) << out;
+  // demo_brain prints "<t> <KIND> #<id> ..." for each reply, in seq order.
+  std::string printed;
+  std::size_t at = 0;
+  while ((at = out.find('\n', at)) != std::string::npos) {
+    ++at;
+    const std::size_t hash = out.find(" #", at);
+    const std::size_t eol = out.find('\n', at);
+    if (hash == std::string::npos || hash > eol) continue;
+    std::size_t begin = out.find_first_not_of(' ', at);
+    begin = out.find(' ', begin);  // after the time
+    begin = out.find_first_not_of(' ', begin);
+    printed += out.substr(begin, out.find(' ', begin) - begin) + " ";
+  }
+  EXPECT_EQ(printed, "ACCEPTED ACCEPTED STARTED TERMINATED STARTED TERMINATED ") << out;
+  EXPECT_NE(out.find("all sequences done"), std::string::npos) << out;
+  std::remove(sequence.c_str());
+  rmdir(dir);
 }
 
 }  // namespace
