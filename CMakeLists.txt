@@ -299,7 +299,8 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_ros_${name} yamabico_leg_ros)
     target_compile_definitions(test_ros_${name} PRIVATE
       LEG_CMD_EXECUTABLE="$<TARGET_FILE:leg_cmd>"
-      DEMO_BRAIN_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/demo_brain.py")
+      DEMO_BRAIN_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/demo_brain.py"
+      PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     add_dependencies(test_ros_${name} leg_node yamabico_leg_drivers leg_cmd)
   endforeach()
   yamabico_require_test_files(test/ros/rviz_screenshot.test test/ros/rviz_screenshot.py)

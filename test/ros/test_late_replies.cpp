@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <string>
@@ -240,6 +242,32 @@ TEST(LateReplies, DemoBrainSubscribedAfterTheEndPrintsEveryReply) {
   EXPECT_NE(out.find("all sequences done"), std::string::npos) << out;
   std::remove(sequence.c_str());
   rmdir(dir);
+}
+
+// The README's "A brain of your own" runs as printed: it ends when its command has its final
+// reply (here the leg_node of this test runs it; 1 m at 0.3 m/s, some 4 s).
+TEST(LateReplies, ReadmeBrainRunsAsPrinted) {
+  ASSERT_TRUE(ros::service::waitForService("leg/replies", ros::Duration(30.0)));
+  std::ifstream readme(std::string(PACKAGE_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(readme.good());
+  const std::string text((std::istreambuf_iterator<char>(readme)), {});
+  const std::string opening = "### A brain of your own\n\n```python\n";
+  const std::size_t begin = text.find(opening);
+  ASSERT_NE(begin, std::string::npos) << "README has no brain section";
+  const std::size_t code = begin + opening.size();
+  const std::size_t end = text.find("```", code);
+  ASSERT_NE(end, std::string::npos);
+  char path[] = "/tmp/yamabico_leg_readme_brain.XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  const std::string brain = text.substr(code, end - code) + "print('readme brain: done')\n";
+  ASSERT_EQ(write(fd, brain.data(), brain.size()), static_cast<ssize_t>(brain.size()));
+  close(fd);
+  std::string out;
+  const int status = run(std::string("timeout 60 python3 ") + path + " __name:=readme_brain", &out);
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("readme brain: done"), std::string::npos) << out;
+  std::remove(path);
 }
 
 }  // namespace
