@@ -11,7 +11,9 @@ rejected or a command is ABORTED). With ~output_dir set it also writes what it s
   ros_demo_speeds.png  VR and VL over time from leg/status (the paper's Fig. 6)
 
 Parameters: ~sequence_dir, ~sequences (space-separated names), ~output_dir, ~pause (s between
-sequences), ~timeout (s per sequence, wall time), ~late_subscribe (tests: subscribe to leg/reply
+sequences), ~timeout (s per sequence, wall time), ~goals (after the sequences: goal poses "x y
+yaw_deg; ..." in ~goal_frame (default odom) sent one after another to leg_planner's move_base
+action, each to SUCCEEDED, the rest pose's error printed), ~late_subscribe (tests: subscribe to leg/reply
 only this many wall seconds after the first leg/execute; 0: before it), ~linger (wall s to stay up at the end; with
 ~output_dir, the file OUTPUT_DIR/.ros_demo_lingering exists meanwhile, so that a screenshot can be
 taken while rviz still shows the whole demo).
@@ -36,6 +38,7 @@ class Brain:
         self.lock = threading.Condition()
         self.finished = {}  # command id -> final reply kind
         self.statuses = []  # (t, vr, vl)
+        self.pose = None  # (xx, yy, dd) of the last leg/status
         self.markers = None
         self.t0 = 0.0
         self.next_seq = None  # the seq of the next reply to print (set before the first execute)
@@ -96,6 +99,7 @@ class Brain:
     def on_status(self, s):
         with self.lock:
             self.statuses.append((s.header.stamp.to_sec(), s.vr, s.vl))
+            self.pose = (s.xx, s.yy, s.dd, s.vr == 0.0 and s.vl == 0.0, s.header.stamp.to_sec())
 
     def on_markers(self, m):
         with self.lock:
@@ -161,6 +165,9 @@ class Brain:
                     ok = False
             if pause > 0:
                 rospy.sleep(pause)
+        goals = rospy.get_param("~goals", "").strip()
+        if ok and goals:
+            ok = self.send_goals(goals, timeout)
         time.sleep(1.0)  # the last markers
         linger = float(rospy.get_param("~linger", 0.0))
         if linger > 0:
@@ -173,6 +180,57 @@ class Brain:
         if output_dir:
             self.figures(output_dir)
         print("\ndemo_brain: %s" % ("all sequences done" if ok else "FAILED"), flush=True)
+        return ok
+
+    def send_goals(self, text, timeout):
+        """The goals through leg_planner's move_base action (doc/contract.md 7.5)."""
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+        goals = []
+        for item in text.split(";"):
+            if item.strip():
+                x, y, yaw_deg = (float(v) for v in item.split())
+                goals.append((x, y, math.radians(yaw_deg)))
+        frame = rospy.get_param("~goal_frame", "odom")
+        client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+        if not client.wait_for_server(rospy.Duration(30.0)):
+            print("demo_brain: no move_base action server (leg_planner) within 30 s", flush=True)
+            return False
+        ok = True
+        for x, y, yaw in goals:
+            print("\n== goal x=%.3f y=%.3f yaw=%.1f deg in %s (move_base, leg_planner)" % (
+                x, y, math.degrees(yaw), frame), flush=True)
+            goal = MoveBaseGoal()
+            goal.target_pose.header.frame_id = frame
+            goal.target_pose.pose.position.x = x
+            goal.target_pose.pose.position.y = y
+            goal.target_pose.pose.orientation.z = math.sin(yaw / 2)
+            goal.target_pose.pose.orientation.w = math.cos(yaw / 2)
+            client.send_goal(goal)
+            if not client.wait_for_result(rospy.Duration(timeout)):
+                print("demo_brain: the goal timed out", flush=True)
+                client.cancel_goal()
+                return False
+            state = client.get_state()
+            if state != GoalStatus.SUCCEEDED:
+                print("demo_brain: the goal ended in state %d (%s)" % (
+                    state, client.get_goal_status_text()), flush=True)
+                ok = False
+                continue
+            done_at = rospy.Time.now().to_sec()
+            deadline = time.time() + 5.0
+            while time.time() < deadline:  # a leg/status at rest, after the result
+                with self.lock:
+                    pose = self.pose
+                if pose and pose[3] and pose[4] >= done_at:
+                    break
+                time.sleep(0.05)
+            if pose:
+                heading = math.atan2(math.sin(pose[2] - yaw), math.cos(pose[2] - yaw))
+                print("   at rest: XX=%.6f YY=%.6f DD=%.6f: position error %.2e m, heading error "
+                      "%.2e rad" % (pose[0], pose[1], pose[2], math.hypot(pose[0] - x, pose[1] - y),
+                                    abs(heading)), flush=True)
         return ok
 
     def figures(self, output_dir):
