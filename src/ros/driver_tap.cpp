@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <utility>
 
@@ -35,12 +36,26 @@ std::string refusal(const core::WheelReading& reading, const core::WheelReading*
   return "";
 }
 
+// A plugin that throws is a driver that failed, not the end of leg_node: the exception becomes the
+// fault's message (the engine then ABORTs and commands rest, doc/contract.md 8).
+template <class Call>
+bool guarded(const char* what, std::string* error, Call call) {
+  try {
+    return call();
+  } catch (const std::exception& e) {
+    *error = std::string("the driver's ") + what + "() threw: " + e.what();
+  } catch (...) {
+    *error = std::string("the driver's ") + what + "() threw a non-standard exception";
+  }
+  return false;
+}
+
 }  // namespace
 
 bool DriverTap::read(double time, core::WheelReading* reading, std::string* error) {
   // The driver fills a reading of our own: a refused one never reaches the caller.
   core::WheelReading fresh;
-  if (!driver_->read(time, &fresh, error)) {
+  if (!guarded("read", error, [&] { return driver_->read(time, &fresh, error); })) {
     fault_ = "read: " + *error;
     return false;
   }
@@ -57,7 +72,7 @@ bool DriverTap::read(double time, core::WheelReading* reading, std::string* erro
 }
 
 bool DriverTap::write(const core::WheelCommand& command, std::string* error) {
-  if (!driver_->write(command, error)) {
+  if (!guarded("write", error, [&] { return driver_->write(command, error); })) {
     fault_ = "write: " + *error;
     return false;
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ class FakeDriver : public WheelDriver {
     return true;
   }
   bool read(double time, core::WheelReading* reading, std::string* error) override {
+    if (throw_on_read) throw std::runtime_error("serial port /dev/ttyUSB0 closed");
     if (!failure.empty()) {
       *error = failure;
       return false;
@@ -41,6 +43,7 @@ class FakeDriver : public WheelDriver {
   }
   bool write(const core::WheelCommand& command, std::string* error) override {
     writes.push_back(command);
+    if (throw_on_write) throw 42;  // not even a std::exception
     if (!write_failure.empty()) {
       *error = write_failure;
       return false;
@@ -58,6 +61,7 @@ class FakeDriver : public WheelDriver {
 
   std::deque<core::WheelReading> queued;
   std::string failure, write_failure;
+  bool throw_on_read = false, throw_on_write = false;
   std::vector<core::WheelCommand> writes;
 
  private:
@@ -190,6 +194,24 @@ TEST(DriverTap, DriverFailuresAreForwarded) {
   EXPECT_EQ(tap.takeFault().value_or(""), "write: amplifier off");
 }
 
+TEST(DriverTap, ADriverThatThrowsIsADriverFault) {
+  FakeDriver driver;
+  DriverTap tap(&driver);
+  core::WheelReading r = untouched();
+  std::string error;
+  driver.throw_on_read = true;
+  EXPECT_FALSE(tap.read(0.0, &r, &error));
+  EXPECT_EQ(error, "the driver's read() threw: serial port /dev/ttyUSB0 closed");
+  expectUntouched(r);
+  EXPECT_EQ(tap.takeFault().value_or(""),
+            "read: the driver's read() threw: serial port /dev/ttyUSB0 closed");
+  driver.throw_on_write = true;
+  EXPECT_FALSE(tap.write(core::WheelCommand(), &error));
+  EXPECT_EQ(error, "the driver's write() threw a non-standard exception");
+  EXPECT_EQ(tap.takeFault().value_or(""),
+            "write: the driver's write() threw a non-standard exception");
+}
+
 // Every number of the status is finite.
 void expectFinite(const core::LegVariables& s, const char* when) {
   for (double v : {s.xx, s.yy, s.dd, s.ss, s.xxo, s.yyo, s.ddo, s.sso, s.vr, s.vl})
@@ -304,6 +326,25 @@ TEST_F(EngineOnTap, AnEarlierReadingAbortsAndTheOdometryNeverStepsBack) {
     EXPECT_GE(engine_.status().xx, last_x);
     last_x = engine_.status().xx;
   }
+}
+
+TEST_F(EngineOnTap, AThrowingReadAbortsAndCommandsRest) {
+  const core::ExecuteResult r =
+      engine_.execute("gostraight in 0.3 until SSO = 5; gostraight in 0 until speed = 0");
+  ASSERT_TRUE(r.success) << r.message;
+  tickUntil(1.0);
+  driver_.throw_on_read = true;
+  const std::size_t writes = driver_.writes.size();
+  tickUntil(nextTime());
+  const core::Reply aborted = finalReply(r.ids[0]);
+  EXPECT_EQ(aborted.kind, core::Reply::Kind::kAborted);
+  EXPECT_EQ(aborted.detail,
+            "driver read failed: the driver's read() threw: serial port /dev/ttyUSB0 closed");
+  EXPECT_EQ(finalReply(r.ids[1]).kind, core::Reply::Kind::kCancelled);
+  ASSERT_GT(driver_.writes.size(), writes);  // the wheels commanded to rest
+  EXPECT_EQ(driver_.writes.back().left_velocity, 0.0);
+  EXPECT_EQ(driver_.writes.back().right_velocity, 0.0);
+  EXPECT_TRUE(driver_.writes.back().profile.empty());
 }
 
 }  // namespace
