@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <stdexcept>
 
 #include "yamabico_leg/core/command_parser.h"
@@ -147,6 +148,38 @@ ExecuteResult LegEngine::execute(const MotionCommand& command) {
   u.safety.endVelocity();
   undoTimeout(engine::Timeout::kCmdVel, request_time_);
   return result;
+}
+
+ExecuteResult LegEngine::execute(const std::vector<MotionCommand>& commands) {
+  EngineUnits& u = *units_;
+  ExecuteResult result;
+  auto reject = [&](const std::string& tag, const std::string& message) {
+    result.message = message;
+    u.log.post(makeReply(Reply::Kind::kError, u.measured.time, u.status, 0, tag, message));
+    return result;
+  };
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const std::string where = "commands[" + std::to_string(i) + "]: ";
+    if (u.safety.locked()) return reject(commands[i].tag, where + kEmergencyStopEngaged);
+    if (const auto problem = validateMotionCommand(commands[i])) {
+      return reject(commands[i].tag, where + *problem);
+    }
+  }
+  if (commands.size() > u.fifo.room(u.motion.executing())) {
+    return reject({},
+                  "the FIFO is full (fifo_capacity " + std::to_string(u.parameters.fifo_capacity) +
+                      "): " + std::to_string(commands.size()) + " commands do not fit; rejected");
+  }
+  result.success = true;
+  for (const MotionCommand& command : commands) {
+    const ExecuteResult one = execute(command);
+    result.ids.insert(result.ids.end(), one.ids.begin(), one.ids.end());
+  }
+  return result;
+}
+
+void LegEngine::cancelCommands(const std::vector<uint32_t>& ids, const std::string& detail) {
+  units_->controls.deferCancelIds(std::set<uint32_t>(ids.begin(), ids.end()), detail);
 }
 
 std::optional<std::string> LegEngine::checkControl(const ControlCommand& command) const {

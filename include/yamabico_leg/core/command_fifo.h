@@ -40,6 +40,17 @@ class CommandFifo {
     while (!queue_.empty() && queue_.front().id < before_id) removed.push_back(pop());
     return removed;
   }
+  // Removes and returns the waiting commands whose id is in `ids`, in queue order; the others
+  // keep their order (LegEngine::cancelCommands).
+  template <typename Ids>
+  std::deque<QueuedCommand> removeIds(const Ids& ids) {
+    std::deque<QueuedCommand> removed, kept;
+    for (QueuedCommand& q : queue_) {
+      (ids.count(q.id) != 0 ? removed : kept).push_back(std::move(q));
+    }
+    queue_.swap(kept);
+    return removed;
+  }
   const std::deque<QueuedCommand>& commands() const { return queue_; }
 
  private:

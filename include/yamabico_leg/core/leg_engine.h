@@ -85,6 +85,21 @@ class LegEngine {
   ExecuteResult execute(std::string_view text);
   ExecuteResult execute(const MotionCommand& command);
   ExecuteResult execute(const ControlCommand& command);
+  // Structured motion commands as one sequence (leg/sequence, doc/contract.md 7.4): all or
+  // nothing like a text: each is checked (validateMotionCommand, the emergency-stop lock, the
+  // FIFO room for all of them) before any is queued; an error names the command ("commands[2]:
+  // ...") and makes one ERROR reply.
+  ExecuteResult execute(const std::vector<MotionCommand>& commands);
+
+  // Ends the motion commands `ids` (leg/sequence's cancel, doc/contract.md 7.4), at the start of
+  // the next tick in order with the deferred control commands (like `terminate` and `cancel`):
+  // those still waiting are CANCELLED (detail `detail`) and removed, keeping the others' order;
+  // then, if the executing command is one of them, it is TERMINATED (detail `detail`) and the next
+  // waiting command starts at that instant with the paper's transient, as after `terminate`. No
+  // other command is touched. Ids that are neither executing nor waiting then (unknown, already
+  // finished) are ignored: no reply at all. The reply order at that instant: the CANCELLED ones,
+  // the TERMINATED one, the STARTED of the next command.
+  void cancelCommands(const std::vector<uint32_t>& ids, const std::string& detail);
 
   // One control period. The first call only reads the driver and plans; later calls read the
   // encoders at `time`, integrate odometry, release the replies of events that happened since

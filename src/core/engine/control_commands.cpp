@@ -61,6 +61,10 @@ void ControlCommands::applyDeferred(EngineUnits& units) {
     // Each reply carries the status of its instant, after what the previous commands did.
     units.status = units.measuredStatus();
     const LegVariables& status = units.status;
+    if (d.by_ids) {
+      cancelIds(units, d.ids, d.detail);
+      continue;
+    }
     const ControlCommand& c = d.command;
     switch (c.kind) {
       case ControlCommand::Kind::kSet:
@@ -92,6 +96,24 @@ void ControlCommands::applyDeferred(EngineUnits& units) {
       default:
         break;
     }
+  }
+}
+
+void ControlCommands::cancelIds(EngineUnits& units, const std::set<uint32_t>& ids,
+                                const std::string& detail) {
+  const double now = units.measured.time;
+  // The waiting ones first, so that the command started after the executing one ends is one
+  // that is not cancelled (another client's): its transient starts at the tick, as after
+  // `terminate` (paper 2.2.1). Ids neither executing nor waiting (unknown, finished) are ignored.
+  const std::deque<QueuedCommand> removed = units.fifo.removeIds(ids);
+  units.status.queued = static_cast<uint32_t>(units.fifo.waiting());
+  for (const QueuedCommand& q : removed) {
+    units.log.post(
+        makeReply(Reply::Kind::kCancelled, now, units.status, q.id, q.command.tag, detail));
+  }
+  if (units.motion.executing() && ids.count(units.motion.id()) != 0) {
+    PeriodPlanner(units).finish(Reply::Kind::kTerminated, detail);
+    units.log.release(now);
   }
 }
 

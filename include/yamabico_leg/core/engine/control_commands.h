@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "yamabico_leg/core/engine/condition_model.h"
@@ -43,7 +45,15 @@ class ControlCommands {
   // set, reset, terminate, cancel: until the next tick. `next_id`: cancel removes only the
   // commands accepted before it.
   void defer(const ControlCommand& command, uint32_t next_id) {
-    deferred_.push_back(Deferred{command, next_id});
+    deferred_.push_back(Deferred{command, next_id, {}, {}});
+  }
+  // LegEngine::cancelCommands: the commands `ids`, until the next tick (in order with the others).
+  void deferCancelIds(std::set<uint32_t> ids, std::string detail) {
+    Deferred d;
+    d.by_ids = true;
+    d.ids = std::move(ids);
+    d.detail = std::move(detail);
+    deferred_.push_back(std::move(d));
   }
   bool empty() const { return deferred_.empty(); }
   // At the tick instant, before planning: applies the deferred commands in order.
@@ -53,7 +63,14 @@ class ControlCommands {
   struct Deferred {
     ControlCommand command;
     uint32_t next_id = 0;
+    std::set<uint32_t> ids;  // by_ids: the commands to end
+    std::string detail;      // by_ids: the detail of their replies
+    bool by_ids = false;
   };
+  // The commands of `ids` that are waiting CANCELLED, then the executing one TERMINATED (the next
+  // waiting command starts at once, as after `terminate`); nothing else is touched.
+  static void cancelIds(EngineUnits& units, const std::set<uint32_t>& ids,
+                        const std::string& detail);
   std::vector<Deferred> deferred_;
 };
 
