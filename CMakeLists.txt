@@ -119,6 +119,8 @@ add_library(yamabico_leg_ros
   src/ros/leg_node.cpp
   src/ros/master_watch.cpp
   src/ros/ros_parameters.cpp
+  src/ros/size_checks.cpp
+  src/ros/sequence_action_server.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})
 target_link_libraries(yamabico_leg_ros yamabico_leg_core ${catkin_LIBRARIES})
@@ -320,6 +322,22 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   yamabico_require_test_files(test/tools/leg_teleop.test)
   add_rostest(test/tools/leg_teleop.test DEPENDENCIES leg_teleop)
+
+  # --- leg/sequence (doc/contract.md 7.4): the engine's cancel by id and the action -------------
+  yamabico_require_test_files(test/core/test_cancel_commands.cpp test/ros/sequence_action.test
+                              test/ros/test_sequence_action.cpp)
+  catkin_add_gtest(test_cancel_commands test/core/test_cancel_commands.cpp)
+  target_link_libraries(test_cancel_commands yamabico_leg_core GTest::gtest_main)
+  add_rostest_gtest(test_ros_sequence_action test/ros/sequence_action.test
+                    test/ros/test_sequence_action.cpp)
+  target_include_directories(test_ros_sequence_action PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros)
+  target_link_libraries(test_ros_sequence_action yamabico_leg_ros)
+  add_dependencies(test_ros_sequence_action leg_node yamabico_leg_drivers)
+  yamabico_require_test_files(test/ros/test_sequence_outcome.cpp)
+  catkin_add_gtest(test_sequence_outcome test/ros/test_sequence_outcome.cpp)
+  target_include_directories(test_sequence_outcome PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(test_sequence_outcome yamabico_leg_ros GTest::gtest_main)
+  # --- end leg/sequence ----------------------------------------------------------------------------
 
   # The install space runs on its own: installs the build into a temporary prefix and, with only
   # its setup.bash sourced and the source and build trees hidden, runs leg_plan, leg_node with each

@@ -224,6 +224,16 @@ core::ExecuteResult ControlLoop::OnLoop::execute(const core::ControlCommand& com
   return result;
 }
 
+core::ExecuteResult ControlLoop::OnLoop::execute(const std::vector<core::MotionCommand>& commands) {
+  return loop_.engine_->execute(commands);
+}
+
+void ControlLoop::OnLoop::cancelCommands(const std::vector<uint32_t>& ids,
+                                         const std::string& detail) {
+  loop_.engine_->cancelCommands(ids, detail);
+  loop_.prediction_.markStale();  // as terminate and cancel
+}
+
 void ControlLoop::OnLoop::reject(const std::string& tag, const std::string& detail) {
   // makeReply bounds the tag and the detail as for every reply (doc/contract.md 8 "Sizes").
   core::Reply reply = core::makeReply(core::Reply::Kind::kError, loop_.engine_->time(),

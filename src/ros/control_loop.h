@@ -163,6 +163,10 @@ class ControlLoop::OnLoop {
   core::ExecuteResult execute(std::string_view text);
   core::ExecuteResult execute(const core::MotionCommand& command);
   core::ExecuteResult execute(const core::ControlCommand& command);
+  // leg/sequence (doc/contract.md 7.4): a goal's structured commands, all or nothing.
+  core::ExecuteResult execute(const std::vector<core::MotionCommand>& commands);
+  // leg/sequence's cancel: LegEngine::cancelCommands (applied at the next tick).
+  void cancelCommands(const std::vector<uint32_t>& ids, const std::string& detail);
   // Publishes an ERROR reply (a command refused before the engine saw it).
   void reject(const std::string& tag, const std::string& detail);
   // The loop statistics since the start or the previous call; counting starts again.

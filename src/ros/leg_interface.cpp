@@ -8,6 +8,7 @@
 #include <boost/function.hpp>
 
 #include "message_conversions.h"
+#include "size_checks.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/Get.h"
 #include "yamabico_leg/GetReplies.h"
@@ -88,23 +89,6 @@ std::optional<core::ControlCommand> intervalCommand(core::ControlCommand::Kind k
   core::ControlCommand command = controlCommand(kind);
   command.interval = *interval;
   return command;
-}
-
-// Sizes (doc/contract.md 8 "Sizes"), checked here on the spinner thread before anything is
-// copied to the control thread: the message of a text longer than the language allows (the
-// parser's own message; it reads only the first kMaxCommandTextBytes, to name the line), or
-// nothing.
-std::optional<std::string> oversizedText(const std::string& text) {
-  if (text.size() <= core::kMaxCommandTextBytes) return std::nullopt;
-  return core::parseCommandSequence(text).error->message();
-}
-
-// The message of a leg/command whose tag is longer than kMaxTagBytes, or nothing.
-std::optional<std::string> oversizedTag(const MotionCommand& msg) {
-  if (msg.tag.size() <= core::kMaxTagBytes) return std::nullopt;
-  return "leg/command: tag must be at most " + std::to_string(core::kMaxTagBytes) + " bytes, got " +
-         std::to_string(msg.tag.size()) + " (tag '" + core::shownName(msg.tag) +
-         "'); the command is rejected";
 }
 
 }  // namespace
@@ -238,7 +222,7 @@ void LegInterface::shutdown() {
 }
 
 void LegInterface::onCommand(const MotionCommand::ConstPtr& msg) {
-  if (auto message = oversizedTag(*msg)) {
+  if (auto message = oversizedTag(msg->tag, "leg/command")) {
     ROS_WARN("%s", message->c_str());
     loop_->post([message = std::move(*message)](ControlLoop::OnLoop& loop) {
       loop.reject({}, message);  // the tag is not echoed: its size is the error

@@ -17,6 +17,9 @@ bool LegNode::start(std::string* error) {
       nh_, options_, !control_loop_->driverProvidesJointStates(), control_loop_->clockPublisher());
   interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get(),
                                               &publishers_->replyHistory());
+  sequence_ = std::make_unique<SequenceActionServer>(nh_, control_loop_.get());
+  publishers_->setReplyListener(
+      [sequence = sequence_.get()](const Reply& reply) { sequence->onReply(reply); });
   // Engine time 0 is now (loading the plugin took a while); the publish thread first, as it
   // receives what the control thread hands off from its first tick.
   publishers_->setTimeOrigin(control_loop_->restartClock());
@@ -36,9 +39,13 @@ void LegNode::stop() {
   started_ = false;
   master_watch_.stop();
   reconfigure_.reset();  // no callback reaches the control loop from here on
+  sequence_->closeGoals();
   const bool aborted = control_loop_->stop();
   interface_->shutdown();
   publish_queue_.stop();
+  // The goals whose commands all got their final reply above have ended with them; any other
+  // ends ABORTED with the finals it has.
+  sequence_->shutdown();
   // Let roscpp's transport threads deliver those last replies.
   if (aborted && ros::ok()) ros::WallDuration(0.2).sleep();
   control_loop_->logSummary(publish_queue_.maxDepth(), publish_queue_.maxBytes(),

@@ -5,6 +5,8 @@
 //   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock
 //                    --- TickOutputQueue (HandoffQueue<TickOutput>) --->
 //   publish thread   LegPublishers  messages, tf, /clock; PathVisualizer: leg/path, leg/markers
+//   spinner threads  SequenceActionServer  leg/sequence goals -> ControlLoop::call() / post();
+//   publish thread                         every published reply -> its goals' feedback, results
 //   spinner threads  LegReconfigure dynamic_reconfigure -> ControlLoop::call(), LegPublishers
 //   master_watch     MasterWatch    re-registers topics and services after a master restart
 //
@@ -22,6 +24,7 @@
 #include "leg_reconfigure.h"
 #include "master_watch.h"
 #include "node_options.h"
+#include "sequence_action_server.h"
 #include "tick_output.h"
 
 namespace yamabico_leg {
@@ -53,7 +56,8 @@ class LegNode {
   std::unique_ptr<LegPublishers> publishers_;
   TickOutputQueue publish_queue_;
   std::unique_ptr<LegInterface> interface_;
-  std::unique_ptr<LegReconfigure> reconfigure_;  // after the control loop starts
+  std::unique_ptr<SequenceActionServer> sequence_;  // leg/sequence (doc/contract.md 7.4)
+  std::unique_ptr<LegReconfigure> reconfigure_;     // after the control loop starts
   MasterWatch master_watch_;
 };
 

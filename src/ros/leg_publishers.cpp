@@ -53,6 +53,7 @@ void LegPublishers::publish(TickOutput& output) {
     const Reply msg = toRos(reply, origin_.stamp(reply.time), frame, ++reply_seq_);
     reply_history_.add(msg);
     reply_publisher_.publish(msg);
+    if (reply_listener_) reply_listener_(msg);
   }
   if (output.status) {
     status_publisher_.publish(

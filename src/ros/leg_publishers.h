@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 
 #include <ros/node_handle.h>
@@ -42,6 +43,12 @@ class LegPublishers {
   void setPublishTf(bool enabled);
   // Any thread: the replies published, for leg/replies (doc/contract.md 7.7).
   const ReplyHistory& replyHistory() const { return reply_history_; }
+  // Main thread, before the publish thread starts: `listener` is called on the publish thread
+  // with every reply as it is published (seq order, none missed: leg/sequence, doc/contract.md
+  // 7.4, 7.7).
+  void setReplyListener(std::function<void(const Reply&)> listener) {
+    reply_listener_ = std::move(listener);
+  }
 
  private:
   const NodeOptions& options_;
@@ -54,6 +61,7 @@ class LegPublishers {
   ros::Publisher joint_state_publisher_;
   uint64_t reply_seq_ = 0;  // publish thread: the seq of the last reply published
   ReplyHistory reply_history_;
+  std::function<void(const Reply&)> reply_listener_;  // set before the publish thread starts
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // publish thread (once made)
   PathVisualizer path_visualizer_;
   LegDiagnostics diagnostics_;
