@@ -337,6 +337,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sequence_outcome test/ros/test_sequence_outcome.cpp)
   target_include_directories(test_sequence_outcome PRIVATE ${YAMABICO_ROS_INCLUDES})
   target_link_libraries(test_sequence_outcome yamabico_leg_ros GTest::gtest_main)
+  # Shutdown with active goals: a script with its own master, leg_node as a child.
+  yamabico_require_test_files(test/ros/test_sequence_shutdown.py)
+  catkin_run_tests_target(ros sequence_shutdown sequence_shutdown.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_sequence_shutdown.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/sequence_shutdown.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
+    DEPENDENCIES leg_node yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
   # --- end leg/sequence ----------------------------------------------------------------------------
 
   # The install space runs on its own: installs the build into a temporary prefix and, with only
