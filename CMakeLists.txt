@@ -381,3 +381,33 @@ target_link_libraries(bench_node_probe ${catkin_LIBRARIES})
 add_dependencies(bench_node_probe ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(bench_node_probe PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+# ---------------------------------------------------------------------------------------------
+# leg_planner (doc/contract.md 7.5, README "leg_planner (node)"): goal poses (move_base_simple/goal,
+# the move_base action) planned by yamabico_leg_planner and run through leg/sequence.
+find_package(move_base_msgs REQUIRED)
+add_executable(leg_planner src/ros/planner/leg_planner_main.cpp src/ros/planner/leg_planner.cpp)
+target_include_directories(leg_planner PRIVATE ${YAMABICO_ROS_INCLUDES} src/ros/planner
+                           ${move_base_msgs_INCLUDE_DIRS})
+target_link_libraries(leg_planner yamabico_leg_planner yamabico_leg_ros ${catkin_LIBRARIES})
+add_dependencies(leg_planner ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS leg_planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  # The goal-to-rest accuracy of both styles through leg_node (ideal base, then a motor lag),
+  # goals in another frame, preemption, the move_base action, bad goals.
+  yamabico_require_test_files(test/ros/planner.test test/ros/planner_motor_lag.test
+                              test/ros/test_planner.cpp test/ros/fake_sequence_server.cpp)
+  # Until leg_node serves leg/sequence itself: a stand-in server on leg/execute + leg/reply
+  # (it steps aside when leg/sequence is already served).
+  add_executable(fake_sequence_server EXCLUDE_FROM_ALL test/ros/fake_sequence_server.cpp)
+  target_include_directories(fake_sequence_server PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(fake_sequence_server yamabico_leg_ros ${catkin_LIBRARIES})
+  add_dependencies(fake_sequence_server ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_ros_planner test/ros/planner.test test/ros/test_planner.cpp)
+  target_include_directories(test_ros_planner PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros
+                             ${move_base_msgs_INCLUDE_DIRS})
+  target_link_libraries(test_ros_planner yamabico_leg_ros)
+  add_dependencies(test_ros_planner leg_node yamabico_leg_drivers leg_planner
+                   fake_sequence_server)
+  add_rostest(test/ros/planner_motor_lag.test DEPENDENCIES test_ros_planner)
+endif()

@@ -42,6 +42,7 @@
   <depend>diagnostic_updater</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
   <!-- leg_node's runtime settings (cfg/Leg.cfg, doc/contract.md 7.3). -->
   <build_depend>dynamic_reconfigure</build_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
