@@ -407,6 +407,8 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_ros_planner PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros
                              ${move_base_msgs_INCLUDE_DIRS})
   target_link_libraries(test_ros_planner yamabico_leg_ros)
+  target_compile_definitions(test_ros_planner PRIVATE
+    LEG_PLANNER_EXECUTABLE="$<TARGET_FILE:leg_planner>")
   add_dependencies(test_ros_planner leg_node yamabico_leg_drivers leg_planner
                    fake_sequence_server)
   add_rostest(test/ros/planner_motor_lag.test DEPENDENCIES test_ros_planner)

@@ -5,6 +5,7 @@
 // own prediction. `~assert_accuracy` (the ideal base): each error <= 1e-6 m and 1e-6 rad;
 // false (a motor lag): the table only. `~extra_tests`: frames, preemption, bad goals. The table
 // is printed and written to `~table_file`.
+#include <sys/wait.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -368,6 +369,30 @@ TEST_F(PlannerExtras, BadGoalsAreAbortedAndNothingIsSent) {
       sleepWall(0.3);
       EXPECT_EQ(leg.replies().size(), replies_before) << "the leg got something: " << b.expect;
     }
+  }
+}
+
+// A bad parameter: a FATAL error naming it, exit 1, at start (before waiting for the leg).
+TEST_F(PlannerExtras, BadParameterIsAFatalErrorAtStart) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"_speed:=0", "~speed must be > 0, got 0"},
+      {"_style:=fast", "~style must be 'stop_and_turn' or 'smooth', got 'fast'"},
+      {"_allow_reverse:=3", "~allow_reverse must be true or false, got 3"},
+      {"_min_turn_radius:=-1", "~min_turn_radius must be > 0, got -1"},
+      {"_rest_timeout:=0", "~rest_timeout must be in (0, 3600] s, got 0"},
+  };
+  int k = 0;
+  for (const auto& [arg, message] : cases) {
+    const std::string command = std::string(LEG_PLANNER_EXECUTABLE) + " __name:=bad_planner_" +
+                                std::to_string(k++) + " " + arg + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    char buffer[512];
+    while (fgets(buffer, sizeof(buffer), pipe)) output += buffer;
+    const int status = pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << arg << ": " << output;
+    EXPECT_NE(output.find(message), std::string::npos) << arg << ": " << output;
   }
 }
 
