@@ -102,8 +102,13 @@ geometry_msgs::PoseStamped toPoseStamped(const planner::Pose2& pose, const std::
   return out;
 }
 
+// Idle and at rest: no command executing or waiting, both wheels below 1e-6 m/s (exactly 0 on the
+// ideal base after `and stop`; a motor lag only decays towards 0, and what is left moves the robot
+// by speed x lag, far below the planner's tolerances).
+constexpr double kRestSpeed = 1e-6;  // m/s
 bool atRest(const LegStatus& s) {
-  return s.command_id == 0 && s.queued == 0 && s.vr == 0.0 && s.vl == 0.0;
+  return s.command_id == 0 && s.queued == 0 && std::abs(s.vr) <= kRestSpeed &&
+         std::abs(s.vl) <= kRestSpeed;
 }
 
 }  // namespace
