@@ -421,20 +421,13 @@ if(CATKIN_ENABLE_TESTING)
   # The goal-to-rest accuracy of both styles through leg_node (ideal base, then a motor lag),
   # goals in another frame, preemption, the move_base action, bad goals.
   yamabico_require_test_files(test/ros/planner.test test/ros/planner_motor_lag.test
-                              test/ros/test_planner.cpp test/ros/fake_sequence_server.cpp)
-  # Until leg_node serves leg/sequence itself: a stand-in server on leg/execute + leg/reply
-  # (it steps aside when leg/sequence is already served).
-  add_executable(fake_sequence_server EXCLUDE_FROM_ALL test/ros/fake_sequence_server.cpp)
-  target_include_directories(fake_sequence_server PRIVATE ${YAMABICO_ROS_INCLUDES})
-  target_link_libraries(fake_sequence_server yamabico_leg_ros ${catkin_LIBRARIES})
-  add_dependencies(fake_sequence_server ${PROJECT_NAME}_generate_messages_cpp)
+                              test/ros/test_planner.cpp)
   add_rostest_gtest(test_ros_planner test/ros/planner.test test/ros/test_planner.cpp)
   target_include_directories(test_ros_planner PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros
                              ${move_base_msgs_INCLUDE_DIRS})
   target_link_libraries(test_ros_planner yamabico_leg_ros)
   target_compile_definitions(test_ros_planner PRIVATE
     LEG_PLANNER_EXECUTABLE="$<TARGET_FILE:leg_planner>")
-  add_dependencies(test_ros_planner leg_node yamabico_leg_drivers leg_planner
-                   fake_sequence_server)
+  add_dependencies(test_ros_planner leg_node yamabico_leg_drivers leg_planner)
   add_rostest(test/ros/planner_motor_lag.test DEPENDENCIES test_ros_planner)
 endif()

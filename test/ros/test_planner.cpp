@@ -336,9 +336,11 @@ TEST_F(PlannerExtras, NewGoalPreemptsMidMotion) {
     const LegStatus end = rest();
     EXPECT_LE(std::hypot(end.xx - gx, end.yy - gy), 1e-6) << kStyles[which];
     EXPECT_LE(std::abs(wrap(end.dd - gth)), 1e-6) << kStyles[which];
-    // The command under way was ended (TERMINATED), not left to run to 1000 m.
+    // The command under way was ended (TERMINATED, preempted: leg/sequence's cancel), not left
+    // to run to 1000 m.
     ASSERT_TRUE(leg.waitForReply(moving_id, Reply::TERMINATED, 10.0));
     const Reply ended = leg.reply(moving_id, Reply::TERMINATED);
+    EXPECT_EQ(ended.detail, "preempted");
     EXPECT_LT(std::hypot(ended.status.xx - start.xx, ended.status.yy - start.yy), 900.0);
   }
 }
