@@ -329,7 +329,40 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(install install_space install_space.xml
     COMMAND "bash ${CMAKE_CURRENT_SOURCE_DIR}/test/install/test_install_space.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/install_space.xml ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_PREFIX} ${YAMABICO_REAL_SOURCE_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CATKIN_DEVEL_PREFIX} ${CMAKE_INSTALL_PREFIX}"
     DEPENDENCIES yamabico_leg_core yamabico_leg_config yamabico_leg_ros yamabico_leg_drivers
-                 leg_node leg_cmd leg_plan ${PROJECT_NAME}_generate_messages)
+                 leg_node leg_cmd leg_plan yamabico_leg_rviz ${PROJECT_NAME}_generate_messages)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# The rviz panel yamabico_leg/LegPanel (doc/contract.md 7.6, README "The rviz panel") and the reply
+# sequencing it shares with leg_cmd (doc/contract.md 7.7).
+target_sources(yamabico_leg_ros PRIVATE src/ros/reply_sequencer.cpp src/ros/reply_text.cpp)
+find_package(rviz REQUIRED)
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+add_library(yamabico_leg_rviz src/rviz/leg_panel.cpp src/rviz/panel_text.cpp)
+set_target_properties(yamabico_leg_rviz PROPERTIES AUTOMOC ON)
+target_include_directories(yamabico_leg_rviz PRIVATE ${YAMABICO_ROS_INCLUDES} src/rviz)
+# rviz's headers (and OGRE's) are not ours: no warnings from them.
+target_include_directories(yamabico_leg_rviz SYSTEM PRIVATE ${rviz_INCLUDE_DIRS})
+target_link_libraries(yamabico_leg_rviz yamabico_leg_ros ${rviz_LIBRARIES} Qt5::Widgets
+                      ${catkin_LIBRARIES})
+add_dependencies(yamabico_leg_rviz ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS yamabico_leg_rviz
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  # ReplySequencer and the reply lines (no master); the panel's error marks (no ROS, no Qt).
+  yamabico_require_test_files(test/ros/test_reply_sequencer.cpp test/rviz/test_panel_text.cpp)
+  catkin_add_gtest(test_reply_sequencer test/ros/test_reply_sequencer.cpp)
+  target_include_directories(test_reply_sequencer PRIVATE ${YAMABICO_ROS_INCLUDES})
+  target_link_libraries(test_reply_sequencer yamabico_leg_ros GTest::gtest_main)
+  catkin_add_gtest(test_panel_text test/rviz/test_panel_text.cpp src/rviz/panel_text.cpp)
+  target_include_directories(test_panel_text PRIVATE src/rviz)
+  target_link_libraries(test_panel_text yamabico_leg_core GTest::gtest_main)
+  # The panel in rviz under Xvfb, driven by xdotool against leg_node with the simulator.
+  yamabico_require_test_files(test/rviz/leg_panel.test test/rviz/leg_panel_xdotool.py)
+  add_rostest(test/rviz/leg_panel.test DEPENDENCIES leg_node yamabico_leg_drivers yamabico_leg_rviz)
 endif()
 
 # ---------------------------------------------------------------------------------------------

@@ -47,7 +47,10 @@
   <exec_depend>dynamic_reconfigure</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>rviz</exec_depend>
+  <!-- The rviz panel yamabico_leg/LegPanel (doc/contract.md 7.6): rviz and Qt 5 Widgets. -->
+  <depend>rviz</depend>
+  <build_depend>qtbase5-dev</build_depend>
+  <exec_depend>libqt5-widgets</exec_depend>
   <!-- leg_plan draws its figures with the installed plot_leg_plan.py. -->
   <exec_depend>python3-matplotlib</exec_depend>
 
@@ -57,5 +60,6 @@
 
   <export>
     <yamabico_leg plugin="${prefix}/wheel_driver_plugins.xml"/>
+    <rviz plugin="${prefix}/rviz_plugins.xml"/>
   </export>
 </package>

@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -22,6 +22,8 @@
 #include <ros/ros.h>
 
 #include "message_conversions.h"
+#include "reply_sequencer.h"
+#include "reply_text.h"
 #include "yamabico_leg/Execute.h"
 #include "yamabico_leg/GetReplies.h"
 #include "yamabico_leg/Reply.h"
@@ -29,73 +31,63 @@
 namespace {
 
 void print(const yamabico_leg::Reply& r) {
-  std::printf("%.6f %-10s id=%" PRIu32, r.header.stamp.toSec(), yamabico_leg::replyKindName(r.kind),
-              r.command_id);
-  if (!r.tag.empty()) std::printf(" tag=%s", r.tag.c_str());
-  if (!r.variable.empty()) std::printf(" %s=%.9g", r.variable.c_str(), r.value);
-  if (!r.detail.empty()) std::printf(" (%s)", r.detail.c_str());
-  const auto& s = r.status;
-  std::printf(
-      " | XX=%.6f YY=%.6f DD=%.6f SS=%.6f XXO=%.6f YYO=%.6f DDO=%.6f SSO=%.6f VR=%.6f "
-      "VL=%.6f STR=%d CNS=%d\n",
-      s.xx, s.yy, s.dd, s.ss, s.xxo, s.yyo, s.ddo, s.sso, s.vr, s.vl, s.str, s.cns);
+  std::printf("%s\n", yamabico_leg::formatReply(r, true).c_str());
   std::fflush(stdout);
 }
 
-// The replies on leg/reply merged with the ones leg/replies fills in (doc/contract.md 7.7), by
-// seq, printed in seq order from `first` on with no gap: the replies of our commands all have a
-// seq above the newest one published before our leg/execute (asked of leg/replies first), and a
-// reply that was published before our subscription connected, or lost on it, is in the history.
+// The replies on leg/reply merged with the ones leg/replies fills in (doc/contract.md 7.7) by a
+// ReplySequencer, printed in seq order from `first` on with no gap: the replies of our commands
+// all have a seq above the newest one published before our leg/execute (asked of leg/replies
+// first), and a reply that was published before our subscription connected, or lost on it, is in
+// the history.
 class Client {
  public:
   // Live: the subscription callback (spinner thread).
   void reply(const yamabico_leg::Reply::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (msg->seq >= next_) pending_.emplace(msg->seq, *msg);
+    sequencer_.add(*msg);
     changed_.notify_all();
   }
 
   // Before the execute: replies with a seq up to `newest` are not ours (not printed).
   void setNewest(uint64_t newest) {
     std::lock_guard<std::mutex> lock(mutex_);
-    next_ = newest + 1;
-    pending_.erase(pending_.begin(), pending_.lower_bound(next_));
+    sequencer_.setNewest(newest);
   }
 
   // Prints, in seq order, the replies from the first not yet printed on, filling the gaps from
   // leg/replies (when `history` is valid): at once when a later seq came first, and every
   // 0.5 s without news (the last replies may all have come before the subscription connected).
-  // Returns when every id in `ids` had its final reply.
+  // Without leg/replies a gap is skipped (a warning). Returns when every id in `ids` had its
+  // final reply.
   bool waitFor(const std::vector<uint32_t>& ids, double timeout, ros::ServiceClient* history) {
     std::unique_lock<std::mutex> lock(mutex_);
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
     ros::WallTime last_fill = ros::WallTime::now();
     bool fill = history != nullptr;  // once at start: our subscription may have connected late
     for (;;) {
-      while (!pending_.empty() && pending_.begin()->first == next_) {
-        const yamabico_leg::Reply& r = pending_.begin()->second;
+      if (!history) warnLost(sequencer_.skipGap(), "no leg/replies to fill them");
+      for (const auto& r : sequencer_.takeReady()) {
         print(r);
         if (yamabico_leg::isFinalReply(r.kind)) finished_.insert(r.command_id);
-        pending_.erase(pending_.begin());
-        ++next_;
       }
       bool all = true;
       for (uint32_t id : ids) all = all && finished_.count(id);
       if (all) return true;
       if (!ros::ok() || (timeout > 0.0 && ros::WallTime::now() > deadline)) return false;
       if (history &&
-          (!pending_.empty() || ros::WallTime::now() - last_fill > ros::WallDuration(0.5))) {
+          (sequencer_.pending() > 0 || ros::WallTime::now() - last_fill > ros::WallDuration(0.5))) {
         fill = true;
       }
       if (fill) {
         fill = false;
         last_fill = ros::WallTime::now();
         yamabico_leg::GetReplies srv;
-        srv.request.since = next_ - 1;
+        srv.request.since = sequencer_.next() - 1;
         lock.unlock();
         const bool called = history->call(srv);
         lock.lock();
-        if (called) merge(srv.response);
+        if (called) warnLost(sequencer_.merge(srv.response), "beyond the node's reply_history");
         continue;
       }
       changed_.wait_for(lock, std::chrono::milliseconds(50));
@@ -103,24 +95,16 @@ class Client {
   }
 
  private:
-  void merge(const yamabico_leg::GetReplies::Response& response) {
-    if (response.oldest > next_ && !response.replies.empty()) {
-      std::fprintf(stderr,
-                   "leg_cmd: warning: replies %" PRIu64 "..%" PRIu64
-                   " were lost (beyond the node's reply_history)\n",
-                   next_, response.oldest - 1);
-      next_ = response.oldest;
-      pending_.erase(pending_.begin(), pending_.lower_bound(next_));
-    }
-    for (const auto& r : response.replies) {
-      if (r.seq >= next_) pending_.emplace(r.seq, r);  // a duplicate of a live one: kept once
-    }
+  static void warnLost(const std::optional<yamabico_leg::ReplySequencer::Lost>& lost,
+                       const char* why) {
+    if (!lost) return;
+    std::fprintf(stderr, "leg_cmd: warning: replies %" PRIu64 "..%" PRIu64 " were lost (%s)\n",
+                 lost->first, lost->last, why);
   }
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  uint64_t next_ = 1;                                // the seq to print next
-  std::map<uint64_t, yamabico_leg::Reply> pending_;  // received, not yet printed, by seq
+  yamabico_leg::ReplySequencer sequencer_;
   std::set<uint32_t> finished_;
 };
 

@@ -5,6 +5,7 @@
 # install prefix are hidden under empty tmpfs mounts, and roscore gets its own loopback), runs with
 # only the temporary install's setup.bash sourced in an `env -i` shell:
 #   leg_plan             a sequence, to its END reply
+#   rviz_panel_plugin    rviz's plugin export names yamabico_leg/LegPanel, its library resolves
 #   KinematicSimulator   leg.launch (installed launch, URDF and config) with the simulator plugin,
 #                        and leg_cmd, which must see its command TERMINATED
 #   JointTopicDriver     leg.launch with the joint topic plugin, and a leg/get service call
@@ -64,6 +65,24 @@ if timeout 60 rosrun yamabico_leg leg_plan \
     "$logs/leg_plan.log"
 else
   step leg_plan failed "leg_plan did not run the sequence to its end" "$logs/leg_plan.log"
+fi
+
+# The rviz panel: rviz finds yamabico_leg's plugin description through the package's export, and
+# the library it names is installed with every dependency resolved (rviz loads it with pluginlib).
+{
+  plugin_xml="$(rospack plugins --attrib=plugin rviz 2>&1 | awk '$1 == "yamabico_leg" {print $2}')"
+  echo "rospack plugins --attrib=plugin rviz: yamabico_leg -> ${plugin_xml:-(none)}"
+  panel_lib="$(sed -n 's/.*<library path="\([^"]*\)".*/\1/p' "$plugin_xml" 2>/dev/null)"
+  echo "library: $prefix/$panel_lib.so"
+  ldd "$prefix/$panel_lib.so" 2>&1
+} >"$logs/rviz_panel.log"
+if [ -n "$plugin_xml" ] && [ -f "$plugin_xml" ] && case "$plugin_xml" in "$prefix"/*) true ;; *) false ;; esac &&
+  grep -q 'name="yamabico_leg/LegPanel"' "$plugin_xml" && [ -f "$prefix/$panel_lib.so" ] &&
+  ! grep -q "not found" "$logs/rviz_panel.log"; then
+  step rviz_panel_plugin ok "rviz plugin yamabico_leg/LegPanel: $plugin_xml, $prefix/$panel_lib.so (all dependencies found)" \
+    "$logs/rviz_panel.log"
+else
+  step rviz_panel_plugin failed "the rviz panel plugin is not installed or not found" "$logs/rviz_panel.log"
 fi
 
 roscore -p "$port" >"$logs/roscore.log" 2>&1 &
@@ -151,8 +170,8 @@ fi
 
 # 3. The JUnit XML file.
 xml_escape() { sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/>/\&gt;/g' -e 's/"/\&quot;/g'; }
-steps=(install isolation leg_plan kinematic_simulator_plugin joint_topic_driver_plugin)
-[ -f "$work/status/isolation" ] || steps=(install leg_plan kinematic_simulator_plugin joint_topic_driver_plugin)
+steps=(install isolation leg_plan rviz_panel_plugin kinematic_simulator_plugin joint_topic_driver_plugin)
+[ -f "$work/status/isolation" ] || steps=(install leg_plan rviz_panel_plugin kinematic_simulator_plugin joint_topic_driver_plugin)
 failures=0
 body=""
 for s in "${steps[@]}"; do
