@@ -1,5 +1,6 @@
 #include "leg_panel.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <limits>
@@ -35,6 +36,8 @@ namespace yamabico_leg {
 
 // The background of the offending text of a rejected sequence (the rostest looks for it).
 const QColor kErrorMark(255, 80, 80);
+// Replies published before the panel started that it lists (if the node still keeps them).
+constexpr uint64_t kBacklog = 50;
 
 // One thread that runs the service calls in order. Its queue outlives the panel when a call
 // hangs on a stuck node at rviz's exit: the thread is then left to finish on its own.
@@ -168,7 +171,7 @@ LegPanel::LegPanel(QWidget* parent) : rviz::Panel(parent) {
   replies_ = new QPlainTextEdit;
   replies_->setReadOnly(true);
   replies_->setFont(mono);
-  replies_->setLineWrapMode(QPlainTextEdit::NoWrap);
+  replies_->setLineWrapMode(QPlainTextEdit::WidgetWidth);  // a narrow dock: whole lines
   replies_->setMaximumBlockCount(2000);
   replies_->setMinimumHeight(80);
   layout->addWidget(replies_, 3);
@@ -311,8 +314,15 @@ void LegPanel::requestFill() {
         return;
       }
       if (!started_) {
-        sequencer_.setNewest(response.newest);
+        // Start with the last kBacklog replies the node still keeps (a panel opened late shows
+        // what just happened), then everything from there on.
+        const uint64_t backlog = response.newest > kBacklog ? response.newest - kBacklog : 0;
+        sequencer_.setNewest(std::max(backlog, response.oldest > 0 ? response.oldest - 1 : 0));
         started_ = true;
+        if (sequencer_.next() <= response.newest) {
+          requestFill();
+          return;
+        }
       } else if (auto lost = sequencer_.merge(response)) {
         note(QString("(replies %1..%2 lost: beyond the node's reply_history)")
                  .arg(lost->first)

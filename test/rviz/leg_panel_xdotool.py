@@ -30,8 +30,9 @@ from rviz_screenshot import CONVERT, read_ppm, start_xvfb  # noqa: E402
 MARK = (255, 80, 80)  # src/rviz/leg_panel.cpp, kErrorMark
 BAD = "gostraight in 0.3 until DDO = 5 cm"  # README "Errors": 1:33, 'cm'
 GOOD = "gostraight in 0.3 until SSO = 0.2 and stop"
-GEOMETRY = re.compile(r"LegPanel geometry: panel=(\S+) command=(\S+) send=(\S+) result=(\S+) "
-                      r"replies=(\S+)")
+RECT = r"(-?\d+,-?\d+,\d+,\d+)"
+GEOMETRY = re.compile(r"LegPanel geometry: panel=%s command=%s send=%s result=%s replies=%s" %
+                      ((RECT,) * 5))
 
 
 def parse_rect(text):
