@@ -7,8 +7,11 @@ box, types a sequence and clicks "Execute":
   1. a bad text: leg_node must reply ERROR on leg/reply with the line:column, and the screenshot
      must show the error mark's colour (the panel's kErrorMark) in the text box;
   2. a good one: ACCEPTED, STARTED and TERMINATED of one command on leg/reply, the mark gone, and
-     the panel's reply list changed in the screenshot.
-Screenshots (PNG) go into ~output_dir: panel_0_start.png, panel_1_error.png, panel_2_replies.png.
+     the panel's reply list changed in the screenshot;
+  3. leg_node killed (rosnode kill): Execute shows a message in red in the panel (rviz is not
+     blocked by the call).
+Screenshots (PNG) go into ~output_dir: panel_0_start.png, panel_1_error.png, panel_2_replies.png,
+panel_3_dead_node.png; rviz's output in rviz.log.
 """
 import os
 import re
@@ -121,6 +124,12 @@ class LegPanelTest(unittest.TestCase):
         time.sleep(0.5)
         self.click(self.geometry["send"])
 
+    def result_rect(self, shot):
+        """The result line, where the panel lays it out now (the text box may have grown)."""
+        geometry = self.geometry_from_log() or self.geometry
+        x, y, w, h = geometry["result"]
+        return x, y, w, max(h, 30)
+
     def geometry_from_log(self):
         with open(self.rviz_log, errors="replace") as f:
             matches = GEOMETRY.findall(f.read())
@@ -213,6 +222,22 @@ class LegPanelTest(unittest.TestCase):
                                shot_replies.path)
             self.assertEqual(shot_replies.count(command, MARK), 0,
                              "the error mark stayed after the text was edited")
+            self.assertIsNone(rviz.poll(), "rviz exited")
+
+            # 3. A dead leg_node: Execute gives a clear message in the panel, rviz keeps going.
+            subprocess.check_call(["rosnode", "kill", "/leg_node"], stdout=subprocess.DEVNULL)
+            time.sleep(1.0)
+            self.click(self.geometry["send"])
+            time.sleep(3.0)
+            shot_dead = Screenshot(display, os.path.join(out, "panel_3_dead_node.png"))
+            result = self.result_rect(shot_replies)
+            dead_red = shot_dead.count(result, (208, 0, 0), tolerance=40)
+            print("%s: %d red pixels in the result line (leg_node killed)" %
+                  (shot_dead.path, dead_red))
+            self.assertEqual(shot_replies.count(result, (208, 0, 0), tolerance=40), 0,
+                             "the result line was red already")
+            self.assertGreater(dead_red, 20, "no message about the dead node (%s)" %
+                               shot_dead.path)
             self.assertIsNone(rviz.poll(), "rviz exited")
         finally:
             rviz.terminate()
