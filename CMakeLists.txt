@@ -381,3 +381,33 @@ target_link_libraries(bench_node_probe ${catkin_LIBRARIES})
 add_dependencies(bench_node_probe ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(bench_node_probe PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+# ---------------------------------------------------------------------------------------------
+# Nodelet (README, "Nodelet"): yamabico_leg/LegNodelet, the same LegNode as leg_node in a nodelet
+# manager (nodelet_plugins.xml, exported in package.xml); its rostest (two LegNodelets in one
+# manager); the bare roscpp node the node benchmarks compare leg_node with (bench/bare_node.cpp).
+find_package(nodelet REQUIRED)
+add_library(yamabico_leg_nodelet src/ros/leg_nodelet.cpp)
+target_include_directories(yamabico_leg_nodelet PUBLIC ${YAMABICO_ROS_INCLUDES}
+                           ${nodelet_INCLUDE_DIRS})
+target_link_libraries(yamabico_leg_nodelet yamabico_leg_ros ${nodelet_LIBRARIES}
+                      ${catkin_LIBRARIES})
+install(TARGETS yamabico_leg_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  yamabico_require_test_files(test/ros/nodelets.test test/ros/test_nodelets.cpp)
+  add_rostest_gtest(test_ros_nodelets test/ros/nodelets.test test/ros/test_nodelets.cpp)
+  target_include_directories(test_ros_nodelets PRIVATE ${YAMABICO_ROS_INCLUDES} test/ros
+                             ${nodelet_INCLUDE_DIRS})
+  target_link_libraries(test_ros_nodelets yamabico_leg_ros)
+  add_dependencies(test_ros_nodelets yamabico_leg_nodelet yamabico_leg_drivers)
+endif()
+add_executable(bench_bare_node EXCLUDE_FROM_ALL bench/bare_node.cpp)
+target_include_directories(bench_bare_node PRIVATE ${YAMABICO_ROS_INCLUDES})
+target_link_libraries(bench_bare_node ${catkin_LIBRARIES})
+add_dependencies(bench_bare_node ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(bench_bare_node PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bench)

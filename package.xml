@@ -42,6 +42,8 @@
   <depend>diagnostic_updater</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <!-- yamabico_leg/LegNodelet (README "Nodelet"); the manager: libnodeletlib-tools on Debian. -->
+  <depend>nodelet</depend>
   <!-- leg_node's runtime settings (cfg/Leg.cfg, doc/contract.md 7.3). -->
   <build_depend>dynamic_reconfigure</build_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
@@ -57,5 +59,6 @@
 
   <export>
     <yamabico_leg plugin="${prefix}/wheel_driver_plugins.xml"/>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

@@ -5,7 +5,13 @@ the nodes' CPU from /proc and reads each node's own loop statistics from the sum
 when it stops. Prints markdown tables on stdout; raw outputs go to OUT_DIR. Exits 1 when a goal
 of issue 4 is missed, 2 when a run failed.
 
-    bench/node_bench.py LEG_NODE NODE_PROBE OUT_DIR [--quick]
+    bench/node_bench.py LEG_NODE NODE_PROBE OUT_DIR [--quick] [--only=8,9]
+                        [--bare=BARE_NODE] [--nodelet] [--robots=N]
+
+Items 8 and 9 (issue 12; bench/README.md): with --bare, leg_node against the bare roscpp node
+bench/bare_node.cpp (CPU and command latency, measured side by side in the same windows); with
+--nodelet, N (100) robots as yamabico_leg/LegNodelets in one nodelet manager against N leg_node
+processes, in the same run.
 
 Run from an environment where the workspace's setup.bash is sourced (pluginlib finds the driver
 plugins through ROS_PACKAGE_PATH); bench/run does that.
@@ -25,7 +31,10 @@ import threading
 import time
 import xmlrpc.client
 
+import yaml
+
 CLK_TCK = os.sysconf("SC_CLK_TCK")
+NODELET_MANAGER = "/usr/lib/nodelet/nodelet"  # Debian's libnodeletlib-tools
 CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "config", "default.yaml")
 SUMMARY = re.compile(
     r"(?P<ticks>\d+) ticks, (?P<skipped>\d+) skipped; tick start after schedule: "
@@ -102,6 +111,7 @@ class Bench:
         self.nodes = []  # (namespace, Popen, log path)
         self.failed = False
         self.missed = False
+        self.goals = []  # (what, target, measured, met or None, baseline) for the goal table
 
     # --- processes ---------------------------------------------------------------------------
     def start_master(self):
@@ -452,10 +462,322 @@ class Bench:
             result["tf_rate"], robots, 50 * robots))
         print()
 
+    # --- items 8 and 9 (issue 12) -----------------------------------------------------------
+    def machine(self):
+        """One line: the machine and its load now (the runs of items 8 and 9 are judged on ratios
+        measured in the same run, as this shared machine's speed changes from minute to minute)."""
+        model = "?"
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+        with open("/proc/loadavg") as f:
+            load = " ".join(f.read().split()[:3])
+        return "`nproc` %d, %s, load average %s" % (os.cpu_count(), model, load)
+
+    def set_node_params(self, ns, params):
+        """config/default.yaml and `params` as NS/leg_node's private parameters, in one call."""
+        with open(CONFIG) as f:
+            values = yaml.safe_load(f)
+        values.update(params)
+        self.set_param("%s/leg_node" % ns.rstrip("/"), values)
+
+    def spawn(self, argv, ns, tag):
+        path = os.path.join(self.out, "%s.log" % tag)
+        process = subprocess.Popen(argv + ["__ns:=" + ns], env=self.env, stdout=open(path, "w"),
+                                   stderr=subprocess.STDOUT)
+        self.nodes.append((ns, process, path))
+        return process
+
+    def wait_up(self, namespaces, timeout=600):
+        """Until every NS/leg/execute service is registered."""
+        wanted = set("%s/leg/execute" % ns.rstrip("/") for ns in namespaces)
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            _, _, state = xmlrpc.client.ServerProxy(self.env["ROS_MASTER_URI"]).getSystemState(
+                "/node_bench")
+            if wanted <= set(name for name, _ in state[2]):
+                return
+            for _, process, path in self.nodes:
+                if process.poll() is not None:
+                    raise RuntimeError("%s ended early (see %s)" % (process.args[0], path))
+            time.sleep(0.5)
+        raise RuntimeError("not all of %d nodes came up in %d s" % (len(wanted), timeout))
+
+    def compare_bare(self, bare, seconds, windows, trials):
+        """leg_node in /leg and the bare node in /bare at once, the same parameters: CPU over the
+        same windows, then the latency of both at once (two probes)."""
+        params = {"control_rate": 100.0, "status_rate": 20.0, "odom_rate": 50.0,
+                  "publish_tf": True, "driver": "yamabico_leg/KinematicSimulator",
+                  "odom_frame": "odom", "base_frame": "base_link"}
+        results = {}
+
+        def start_both(tag):
+            for ns, executable, frame in (("/leg", self.leg_node, "leg"),
+                                          ("/bare", bare, "bare")):
+                p = dict(params, odom_frame=frame + "/odom", base_frame=frame + "/base_link")
+                self.set_node_params(ns, p)
+                results[ns] = {"process": self.spawn([executable], ns,
+                                                     tag + ns.replace("/", "."))}
+            self.wait_up(["/leg", "/bare"])
+
+        start_both("compare")
+        log("compare: leg_node and bare_node side by side, %d x %.0f s moving" % (windows, seconds))
+        marks = []
+
+        def on_line(obj, probe_pid):
+            if obj["mode"] in ("drive_window_open", "drive_window_closed"):
+                marks.append((time.monotonic(), {ns: cpu_seconds(r["process"].pid)
+                                                 for ns, r in results.items()}))
+
+        drive = self.probe_run(["drive", str(seconds), str(windows), "/leg", "/bare"], "compare",
+                               on_line)
+        shares = {"/leg": [], "/bare": []}
+        for (t0, c0), (t1, c1) in zip(marks[0::2], marks[1::2]):
+            for ns in shares:
+                shares[ns].append((c1[ns] - c0[ns]) / (t1 - t0))
+        ratios = [a / b for a, b in zip(shares["/leg"], shares["/bare"]) if b > 0]
+        self.stop_all_quietly()  # the next part needs idle robots: both start again
+        start_both("compare.latency")
+        log("compare: latency, %d commands to each at once" % trials)
+        latency = {}
+        threads = []
+        errors = []
+
+        def run_latency(ns):
+            try:
+                latency[ns] = self.probe_run(["latency", ns, str(trials), "0.01"],
+                                             "compare.latency" + ns.replace("/", "."))["started"]
+            except RuntimeError as e:
+                errors.append(str(e))
+
+        for ns in ("/leg", "/bare"):
+            threads.append(threading.Thread(target=run_latency, args=(ns,)))
+            threads[-1].start()
+        for t in threads:
+            t.join()
+        self.stop_all_quietly()
+        if errors:
+            raise RuntimeError("; ".join(errors))
+        # Per window of latency too: the trials in order, split in `windows` parts.
+        def chunks(values):
+            n = max(1, len(values) // windows)
+            return [values[i:i + n] for i in range(0, n * windows, n) if values[i:i + n]]
+
+        leg_p99 = percentile(latency["/leg"], 0.99)
+        bare_p99 = percentile(latency["/bare"], 0.99)
+        cpu_ratio = statistics.median(ratios)
+        cpu_met = cpu_ratio <= 1.2
+        lat_goal = bare_p99 + 0.01
+        lat_met = leg_p99 <= lat_goal
+        self.missed |= not (cpu_met and lat_met)
+        self.goals.append(("leg_node CPU / bare roscpp node CPU (100 Hz, moving)", "<= 1.2",
+                           "%.2f" % cpu_ratio, cpu_met, "bench/bare_node.cpp, same windows"))
+        self.goals.append(("`leg/command_text` -> STARTED p99", "<= bare echo p99 + 10 ms = %s ms"
+                           % ms(lat_goal), "%s ms" % ms(leg_p99), lat_met,
+                           "bare node's echo p99 %s ms, same run" % ms(bare_p99)))
+        print("Machine: %s." % self.machine())
+        print()
+        print("`leg_node` (ideal simulator) in /leg and the bare roscpp node `bench/bare_node.cpp` "
+              "in /bare (a 100 Hz timer thread, odom + tf at 50 Hz, leg/status at 20 Hz, the same "
+              "messages, `leg/command_text` echoed at once as ACCEPTED, STARTED, TERMINATED "
+              "replies), both running at once: the probe drives both (a queue of motion commands "
+              "each) over %d windows of %.0f s and the CPU of each process (utime + stime) is "
+              "taken over the same windows; then one probe per node sends %d commands at random "
+              "phases, both at once. Only the ratios mean something on this shared machine." % (
+                  windows, seconds, trials))
+        print()
+        print("| what | leg_node | bare node | ratio leg / bare | goal | met |")
+        print("| --- | ---: | ---: | ---: | ---: | --- |")
+        print("| CPU, %% of one core: median of %d windows (range) | %.2f%% (%.2f-%.2f%%) | "
+              "%.2f%% (%.2f-%.2f%%) | %.2f (%.2f-%.2f) | <= 1.2 | %s |" % (
+                  len(ratios), 100 * statistics.median(shares["/leg"]),
+                  100 * min(shares["/leg"]), 100 * max(shares["/leg"]),
+                  100 * statistics.median(shares["/bare"]), 100 * min(shares["/bare"]),
+                  100 * max(shares["/bare"]), cpu_ratio, min(ratios), max(ratios),
+                  "yes" if cpu_met else "**no**"))
+        leg_chunks = [percentile(c, 0.99) for c in chunks(latency["/leg"])]
+        bare_chunks = [percentile(c, 0.99) for c in chunks(latency["/bare"])]
+        print("| command_text -> STARTED (bare: echo), ms: p99 of %d (p99 of %d parts: median, "
+              "range) | %s (%s, %s-%s) | %s (%s, %s-%s) | - | <= bare p99 + 10 ms = %s | %s |" % (
+                  len(latency["/leg"]), len(leg_chunks), ms(leg_p99),
+                  ms(statistics.median(leg_chunks)), ms(min(leg_chunks)), ms(max(leg_chunks)),
+                  ms(bare_p99), ms(statistics.median(bare_chunks)), ms(min(bare_chunks)),
+                  ms(max(bare_chunks)), ms(lat_goal), "yes" if lat_met else "**no**"))
+        print("| command_text -> STARTED, ms: median / max | %s / %s | %s / %s | - | - | - |" % (
+            ms(statistics.median(latency["/leg"])), ms(max(latency["/leg"])),
+            ms(statistics.median(latency["/bare"])), ms(max(latency["/bare"]))))
+        loops = [parse_summary(line, "the probe's output") for line in
+                 drive["loop_statistics"]]
+        print("| last window: ticks, skipped, tick start late p99.9 ms | %d, %d, %.3f | %d, %d, "
+              "%.3f | - | - | - |" % (loops[0]["ticks"], loops[0]["skipped"],
+                                      loops[0]["late_p999"], loops[1]["ticks"],
+                                      loops[1]["skipped"], loops[1]["late_p999"]))
+        print()
+
+    def fleet(self, robots, seconds, windows):
+        """`robots` robots as LegNodelets in one manager, then as leg_node processes, the same
+        parameters, each all moving for `windows` windows of `seconds`."""
+        namespaces = ["/robot%02d" % i for i in range(robots)]
+        for ns in namespaces:
+            name = ns.strip("/")
+            self.set_node_params(ns, {"control_rate": 100.0, "status_rate": 20.0,
+                                      "odom_rate": 50.0, "publish_tf": True,
+                                      "driver": "yamabico_leg/KinematicSimulator",
+                                      "odom_frame": name + "/odom",
+                                      "base_frame": name + "/base_link"})
+        rows = {}
+        for kind in ("nodelet", "process"):
+            log("fleet: %d robots as %ss" % (robots, kind))
+            started = time.monotonic()
+            if kind == "nodelet":
+                manager = self.spawn([NODELET_MANAGER, "manager", "__name:=leg_manager"], "/",
+                                     "fleet.manager")
+                self.probe_run(["load", "/leg_manager", "yamabico_leg/LegNodelet"] + namespaces,
+                               "fleet.load")
+                pids = [manager.pid]
+            else:
+                pids = [self.spawn([self.leg_node], ns, "fleet.%s" % ns.strip("/")).pid
+                        for ns in namespaces]
+            self.wait_up(namespaces)
+            up = time.monotonic() - started
+            marks = []
+            master_pids = [int(p) for p in subprocess.run(
+                ["pgrep", "-f", "-P", str(self.master.pid), "rosmaster|rosout"],
+                capture_output=True, text=True).stdout.split()]
+
+            def on_line(obj, probe_pid):
+                if obj["mode"] in ("drive_window_open", "drive_window_closed"):
+                    marks.append((time.monotonic(), sum(cpu_seconds(p) for p in pids),
+                                  sum(cpu_seconds(p) for p in master_pids),
+                                  cpu_seconds(probe_pid)))
+
+            log("fleet: all %d moving, %d x %.0f s" % (robots, windows, seconds))
+            try:
+                drives = []
+                self.probe_run(["drive", str(seconds), str(windows)] + namespaces,
+                               "fleet." + kind, lambda obj, pid: (
+                                   on_line(obj, pid),
+                                   drives.append(obj) if obj["mode"] == "drive" else None))
+            finally:
+                if kind == "nodelet":
+                    try:
+                        self.probe_run(["unload", "/leg_manager"] + namespaces, "fleet.unload")
+                    except RuntimeError as e:
+                        log("fleet: %s" % e)
+                self.stop_all_quietly()
+            per_robot, master, probe = [], [], []
+            for (t0, c0, m0, p0), (t1, c1, m1, p1) in zip(marks[0::2], marks[1::2]):
+                per_robot.append((c1 - c0) / (t1 - t0) / robots)
+                master.append((m1 - m0) / (t1 - t0))
+                probe.append((p1 - p0) / (t1 - t0))
+            loops = [parse_summary(line, "the probe's output")
+                     for d in drives for line in d["loop_statistics"]]
+            status_rates = [r for d in drives for r in d["status_rate"]]
+            odom_rates = [r for d in drives for r in d["odom_rate"]]
+            rows[kind] = {
+                "up": up, "cpu": per_robot, "master": master, "probe": probe,
+                "skipped": sum(int(l["skipped"]) for l in loops),
+                "late_ticks": sum(int(l["late_ticks"]) for l in loops),
+                "ticks": sum(int(l["ticks"]) for l in loops),
+                "p999": [l["late_p999"] for l in loops],
+                "p99": [l["late_p99"] for l in loops],
+                "max": max(l["late_max"] for l in loops),
+                "status": (min(status_rates), statistics.median(status_rates)),
+                "odom": (min(odom_rates), statistics.median(odom_rates)),
+                "tf": statistics.median(d["tf_rate"] for d in drives),
+            }
+        n, p = rows["nodelet"], rows["process"]
+        skipped_met = n["skipped"] == 0
+        late_met = max(n["p999"]) < 10.0
+        ratio = statistics.median(n["cpu"]) / statistics.median(p["cpu"])
+        self.missed |= not (skipped_met and late_met)
+        self.goals.append(("%d LegNodelets, one manager: skipped ticks" % robots, "0",
+                           "%d (processes: %d)" % (n["skipped"], p["skipped"]), skipped_met,
+                           "%d leg_node processes, same run" % robots))
+        self.goals.append(("%d LegNodelets: tick start late p99.9, worst robot" % robots,
+                           "< 10 ms (one period)", "%.3f ms (processes: %.3f ms)" % (
+                               max(n["p999"]), max(p["p999"])), late_met,
+                           "%d leg_node processes, same run" % robots))
+        self.goals.append(("%d LegNodelets: CPU per robot / leg_node process's" % robots, "-",
+                           "%.2f" % ratio, None, "%d leg_node processes, same run" % robots))
+        print("Machine: %s." % self.machine())
+        print()
+        print("%d robots in %d namespaces under one master, 100 Hz control, ideal simulator, "
+              "status 20 Hz, odom and tf 50 Hz, all moving (one probe, `node_probe drive`, keeps a "
+              "queue of motion commands in every robot and subscribes to leg/reply, leg/status, "
+              "odom of each and /tf) for %d windows of %.0f s: first as `yamabico_leg/LegNodelet`s "
+              "in one nodelet manager (`node_probe load`: the manager's load_nodelet service), "
+              "then as %d `leg_node` processes, in the same run. Loop figures from each robot's "
+              "`~loop_statistics` per window (all windows, all robots); CPU: utime + stime of the "
+              "manager, or of all the processes, over each window, divided by %d." % (
+                  robots, robots, windows, seconds, robots, robots))
+        print()
+        print("| what | LegNodelets, one manager | leg_node processes | nodelet / process |")
+        print("| --- | ---: | ---: | ---: |")
+
+        def rng(values, scale=1.0, fmt="%.2f"):
+            return (fmt + " (" + fmt + "-" + fmt + ")") % (
+                scale * statistics.median(values), scale * min(values), scale * max(values))
+
+        print("| CPU per robot, %% of one core: median of %d windows (range) | %s | %s | %.2f |" % (
+            len(n["cpu"]), rng(n["cpu"], 100), rng(p["cpu"], 100), ratio))
+        print("| all robots, %% of one core (of %d%%) | %.1f%% | %.1f%% | - |" % (
+            100 * os.cpu_count(), 100 * robots * statistics.median(n["cpu"]),
+            100 * robots * statistics.median(p["cpu"])))
+        print("| skipped ticks (goal 0) | %d of %d | %d of %d | - |" % (
+            n["skipped"], n["ticks"], p["skipped"], p["ticks"]))
+        print("| ticks started more than a period late | %d | %d | - |" % (
+            n["late_ticks"], p["late_ticks"]))
+        print("| tick start late p99.9, ms: median robot-window (worst) (goal < 10) | %.3f (%.3f) "
+              "| %.3f (%.3f) | - |" % (statistics.median(n["p999"]), max(n["p999"]),
+                                       statistics.median(p["p999"]), max(p["p999"])))
+        print("| tick start late p99, ms: median (worst); max of all ms | %.3f (%.3f); %.1f | "
+              "%.3f (%.3f); %.1f | - |" % (statistics.median(n["p99"]), max(n["p99"]), n["max"],
+                                           statistics.median(p["p99"]), max(p["p99"]), p["max"]))
+        print("| received leg/status Hz (goal 20): worst / median robot | %.1f / %.1f | %.1f / "
+              "%.1f | - |" % (n["status"] + p["status"]))
+        print("| received odom Hz (goal 50): worst / median robot | %.1f / %.1f | %.1f / %.1f | "
+              "- |" % (n["odom"] + p["odom"]))
+        print("| received /tf transforms per s (goal %d) | %.0f | %.0f | - |" % (
+            50 * robots, n["tf"], p["tf"]))
+        print("| master (rosmaster + rosout), %% of one core | %s | %s | - |" % (
+            rng(n["master"], 100), rng(p["master"], 100)))
+        print("| the probe, %% of one core | %s | %s | - |" % (rng(n["probe"], 100),
+                                                              rng(p["probe"], 100)))
+        print("| all %d up (load or start) | %.0f s | %.0f s | - |" % (robots, n["up"], p["up"]))
+        print()
+
+    def stop_all_quietly(self):
+        """SIGINT everything started with spawn() (no summary lines parsed) and wait."""
+        for _, process, _ in self.nodes:
+            if process.poll() is None:
+                process.send_signal(signal.SIGINT)
+        for _, process, _ in self.nodes:
+            try:
+                process.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        self.nodes = []
+
+    def goal_table(self):
+        print("| goal (issue 12) | target | measured | met | baseline, same run |")
+        print("| --- | --- | --- | --- | --- |")
+        for what, target, measured, met, baseline in self.goals:
+            print("| %s | %s | %s | %s | %s |" % (
+                what, target, measured, "-" if met is None else ("yes" if met else "**no**"),
+                baseline))
+        print()
+
 
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     quick = "--quick" in sys.argv
+    options = dict(a[2:].split("=", 1) for a in sys.argv[1:] if a.startswith("--") and "=" in a)
+    only = options["only"].split(",") if "only" in options else None
+    robots = int(options.get("robots", "100"))
     if len(args) != 3:
         print(__doc__, file=sys.stderr)
         return 2
@@ -471,6 +793,16 @@ def main():
         ("7", "7. Scale: 20 robots",
          lambda: bench.scale(20, 5.0 if quick else 30.0)),
     ]
+    if "bare" in options:
+        sections.append(("8", "8. leg_node against a bare roscpp node",
+                         lambda: bench.compare_bare(options["bare"], *((4.0, 3, 30) if quick
+                                                                       else (8.0, 6, 200)))))
+    if "--nodelet" in sys.argv:
+        sections.append(("9", "9. %d robots: LegNodelets in one manager against processes" %
+                         robots, lambda: bench.fleet(robots, *((4.0, 2) if quick else
+                                                               (10.0, 3)))))
+    if only is not None:
+        sections = [s for s in sections if s[0] in only]
     try:
         bench.start_master()
         for item, title, run in sections:
@@ -495,6 +827,14 @@ def main():
         except RuntimeError:
             pass
         bench.stop_master()
+        if bench.goals:  # items 8 and 9: the README's benchmark table
+            text = io.StringIO()
+            with contextlib.redirect_stdout(text):
+                bench.goal_table()
+            with open(os.path.join(bench.out, "node_goals.md"), "w") as f:
+                f.write(text.getvalue())
+            print("## Goals of items 8 and 9\n")
+            print(text.getvalue(), flush=True)
     return status or (1 if bench.missed else 0)
 
 

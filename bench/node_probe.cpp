@@ -10,6 +10,9 @@
 //                                          per window: leg/status, odom and tf counted, and each
 //                                          node's ~loop_statistics
 //   node_probe realtime NS SIM_SECONDS     simulated seconds per wall second of one robot
+//   node_probe load MANAGER TYPE NS...     loads a nodelet of TYPE named NS/leg_node per NS into
+//                                          the nodelet manager MANAGER (its load_nodelet service)
+//   node_probe unload MANAGER NS...        unloads them again (each logs its loop summary)
 //   node_probe baseline RATE SECONDS       no ROS: the CPU of one thread that only sleeps to RATE
 //   Hz
 //                                          deadlines (what a wake-up costs on this machine)
@@ -33,6 +36,8 @@
 #include <vector>
 
 #include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64.h>
@@ -436,6 +441,35 @@ int realtime(const std::string& ns, double sim_seconds) {
   return 0;
 }
 
+// Loads (or unloads) one nodelet per namespace, named NS/leg_node so that its private namespace
+// (parameters, ~loop_statistics) is leg_node's. One at a time: the manager loads one at a time.
+int nodelets(bool load, const std::string& manager, const std::string& type,
+             const std::vector<std::string>& namespaces) {
+  const std::string service = manager + (load ? "/load_nodelet" : "/unload_nodelet");
+  if (!ros::service::waitForService(service, ros::Duration(30.0))) return fail("no " + service);
+  std::vector<double> seconds;
+  for (const std::string& ns : namespaces) {
+    const std::string name = (ns == "/" ? "" : ns) + "/leg_node";
+    const Clock::time_point start = Clock::now();
+    bool ok = false;
+    if (load) {
+      nodelet::NodeletLoad call;
+      call.request.name = name;
+      call.request.type = type;
+      ok = ros::service::call(service, call) && call.response.success;
+    } else {
+      nodelet::NodeletUnload call;
+      call.request.name = name;
+      ok = ros::service::call(service, call) && call.response.success;
+    }
+    if (!ok) return fail(service + " " + name + " failed (see the manager's log)");
+    seconds.push_back(secondsBetween(start, Clock::now()));
+  }
+  std::printf("{\"mode\":\"%s\",\"seconds\":%s}\n", load ? "load" : "unload",
+              join(seconds).c_str());
+  return 0;
+}
+
 // The floor of any periodic loop: a thread that wakes at RATE Hz and does nothing.
 int baseline(double rate, double seconds) {
   const auto period =
@@ -475,6 +509,10 @@ int main(int argc, char** argv) {
   } else if (mode == "drive" && args.size() >= 4) {
     rc = drive(std::stod(args[1]), std::stoi(args[2]),
                std::vector<std::string>(args.begin() + 3, args.end()));
+  } else if (mode == "load" && args.size() >= 4) {
+    rc = nodelets(true, args[1], args[2], std::vector<std::string>(args.begin() + 3, args.end()));
+  } else if (mode == "unload" && args.size() >= 3) {
+    rc = nodelets(false, args[1], "", std::vector<std::string>(args.begin() + 2, args.end()));
   } else if (mode == "realtime" && args.size() == 3) {
     rc = realtime(args[1], std::stod(args[2]));
   } else {

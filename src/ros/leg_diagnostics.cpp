@@ -4,6 +4,7 @@
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/this_node.h>
 
 namespace yamabico_leg {
 namespace {
@@ -161,8 +162,16 @@ LegDiagnostics::LegDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle&
                                const std::string& driver)
     : updater_(std::make_unique<diagnostic_updater::Updater>(nh, private_nh)) {
   updater_->setHardwareID(driver + " " + nh.getNamespace());
+  // The updater names each status "<process node name>: <name>". Several LegNodelets in one
+  // manager share that node name, so there the name also says which leg it is:
+  // "leg_manager: robot1/leg_node: control loop" (README, "Nodelet"; config/diagnostics.yaml
+  // matches "leg_node: control loop" in both).
+  const std::string& private_ns = private_nh.getNamespace();
+  const std::string prefix =
+      private_ns == ros::this_node::getName() ? "" : private_ns.substr(1) + ": ";
   for (std::size_t i = 0; i < sizeof(kNames) / sizeof(kNames[0]); ++i) {
-    updater_->add(kNames[i], [this, i](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    const std::string name = prefix + kNames[i];
+    updater_->add(name, [this, i](diagnostic_updater::DiagnosticStatusWrapper& status) {
       if (i >= items_.size()) {
         status.summary(diagnostic_msgs::DiagnosticStatus::STALE, "no data yet");
         return;

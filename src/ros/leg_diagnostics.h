@@ -115,7 +115,8 @@ std::vector<DiagnosticItem> diagnose(const DiagnosticsSnapshot& snapshot);
 
 class LegDiagnostics {
  public:
-  // Advertises /diagnostics; hardware id "<driver> <namespace>".
+  // Advertises /diagnostics; hardware id "<driver> <namespace>". In a nodelet (`private_nh` not
+  // the process's node) the status names start with the private namespace.
   LegDiagnostics(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
                  const std::string& driver);
   ~LegDiagnostics();

@@ -13,8 +13,9 @@ bool LegNode::start(std::string* error) {
   if (!loadNodeOptions(nh_, private_nh_, &options_, error)) return false;
   control_loop_ = std::make_unique<ControlLoop>(options_);
   if (!control_loop_->load(nh_, private_nh_, error)) return false;
-  publishers_ = std::make_unique<LegPublishers>(
-      nh_, options_, !control_loop_->driverProvidesJointStates(), control_loop_->clockPublisher());
+  publishers_ = std::make_unique<LegPublishers>(nh_, private_nh_, options_,
+                                                !control_loop_->driverProvidesJointStates(),
+                                                control_loop_->clockPublisher());
   interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get(),
                                               &publishers_->replyHistory());
   // Engine time 0 is now (loading the plugin took a while); the publish thread first, as it
@@ -26,7 +27,7 @@ bool LegNode::start(std::string* error) {
   reconfigure_ = std::make_unique<LegReconfigure>(private_nh_, options_, control_loop_.get(),
                                                   publishers_.get());
   reconfigure_->start();
-  master_watch_.start();  // everything is advertised now
+  master_watch_ = MasterWatch::shared();  // everything is advertised now
   started_ = true;
   return true;
 }
@@ -34,8 +35,8 @@ bool LegNode::start(std::string* error) {
 void LegNode::stop() {
   if (!started_) return;
   started_ = false;
-  master_watch_.stop();
-  reconfigure_.reset();  // no callback reaches the control loop from here on
+  master_watch_.reset();  // stops it if this was the process's last LegNode
+  reconfigure_.reset();   // no callback reaches the control loop from here on
   const bool aborted = control_loop_->stop();
   interface_->shutdown();
   publish_queue_.stop();

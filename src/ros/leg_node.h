@@ -8,7 +8,13 @@
 //   spinner threads  LegReconfigure dynamic_reconfigure -> ControlLoop::call(), LegPublishers
 //   master_watch     MasterWatch    re-registers topics and services after a master restart
 //
-// Classes: LegNode. Threads: the main thread only (start(), stop(), the destructor).
+// The same class runs as the executable leg_node (leg_node_main.cpp) and as the nodelet
+// yamabico_leg/LegNodelet (leg_nodelet.cpp): it keeps no state outside its members (the one
+// thing shared between several in a process is the MasterWatch), so several LegNodes in one
+// nodelet manager, in different namespaces, are independent.
+//
+// Classes: LegNode. Threads: the main thread only (start(), stop(), the destructor); in a
+// nodelet, the manager's thread that loads or unloads it.
 #pragma once
 
 #include <memory>
@@ -54,7 +60,7 @@ class LegNode {
   TickOutputQueue publish_queue_;
   std::unique_ptr<LegInterface> interface_;
   std::unique_ptr<LegReconfigure> reconfigure_;  // after the control loop starts
-  MasterWatch master_watch_;
+  std::shared_ptr<MasterWatch> master_watch_;    // the process's (MasterWatch::shared())
 };
 
 }  // namespace yamabico_leg

@@ -12,8 +12,9 @@
 
 namespace yamabico_leg {
 
-LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
-                             bool publish_joint_states, const ros::Publisher& clock_publisher)
+LegPublishers::LegPublishers(ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+                             const NodeOptions& options, bool publish_joint_states,
+                             const ros::Publisher& clock_publisher)
     : options_(options),
       publish_tf_(options.publish_tf),
       clock_publisher_(clock_publisher),
@@ -25,7 +26,7 @@ LegPublishers::LegPublishers(ros::NodeHandle& nh, const NodeOptions& options,
       odom_publisher_(nh.advertise<nav_msgs::Odometry>("odom", 50)),
       reply_history_(static_cast<std::size_t>(options.reply_history)),
       path_visualizer_(nh, options.odom_frame, options.path_max_poses),
-      diagnostics_(nh, ros::NodeHandle("~"), options.driver) {
+      diagnostics_(nh, private_nh, options.driver) {
   if (publish_joint_states) {
     joint_state_publisher_ = nh.advertise<sensor_msgs::JointState>("joint_states", 50);
   }

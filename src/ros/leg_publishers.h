@@ -27,9 +27,10 @@ namespace yamabico_leg {
 class LegPublishers {
  public:
   // `clock_publisher`: /clock of a driven clock (empty otherwise). joint_states is advertised
-  // unless the driver publishes them itself.
-  LegPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states,
-                const ros::Publisher& clock_publisher);
+  // unless the driver publishes them itself. `private_nh`: the node's (or nodelet's) private
+  // namespace, never "~" (in a nodelet manager that is the manager's).
+  LegPublishers(ros::NodeHandle& nh, const ros::NodeHandle& private_nh, const NodeOptions& options,
+                bool publish_joint_states, const ros::Publisher& clock_publisher);
 
   // Main thread, before the publish thread starts; then the publish thread, when a TickOutput
   // brings a new origin (ROS time jumped back).

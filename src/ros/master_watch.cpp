@@ -60,6 +60,19 @@ void MasterWatch::start() {
   });
 }
 
+std::shared_ptr<MasterWatch> MasterWatch::shared() {
+  static std::mutex mutex;
+  static std::weak_ptr<MasterWatch> current;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::shared_ptr<MasterWatch> watch = current.lock();
+  if (!watch) {
+    watch = std::make_shared<MasterWatch>();
+    watch->start();
+    current = watch;
+  }
+  return watch;
+}
+
 void MasterWatch::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -35,6 +36,11 @@ class MasterWatch {
   // Starts the thread; call once the node's topics and services are advertised.
   void start();
   void stop();
+
+  // The process's one started MasterWatch, shared by every LegNode in it (several LegNodelets in
+  // one manager: the watch re-registers everything the process has, so one is enough); it stops
+  // when the last holder lets it go. Any thread.
+  static std::shared_ptr<MasterWatch> shared();
 
  private:
   void run();
