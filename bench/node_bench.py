@@ -205,6 +205,8 @@ class Bench:
             with open(os.path.join(self.out, "probe.%s.json" % tag), "w") as raw:
                 for line in process.stdout:
                     raw.write(line)
+                    if not line.startswith("{"):  # roscpp's own INFO lines go to stdout too
+                        continue
                     obj = json.loads(line)
                     if on_line:
                         on_line(obj, process.pid)
@@ -512,6 +514,7 @@ class Bench:
                   "publish_tf": True, "driver": "yamabico_leg/KinematicSimulator",
                   "odom_frame": "odom", "base_frame": "base_link"}
         results = {}
+        machine = self.machine()
 
         def start_both(tag):
             for ns, executable, frame in (("/leg", self.leg_node, "leg"),
@@ -577,7 +580,8 @@ class Bench:
         self.goals.append(("`leg/command_text` -> STARTED p99", "<= bare echo p99 + 10 ms = %s ms"
                            % ms(lat_goal), "%s ms" % ms(leg_p99), lat_met,
                            "bare node's echo p99 %s ms, same run" % ms(bare_p99)))
-        print("Machine: %s." % self.machine())
+        print("Machine: %s at the start; load average at the end %s." % (
+            machine, self.machine().rsplit("load average ", 1)[1]))
         print()
         print("`leg_node` (ideal simulator) in /leg and the bare roscpp node `bench/bare_node.cpp` "
               "in /bare (a 100 Hz timer thread, odom + tf at 50 Hz, leg/status at 20 Hz, the same "
@@ -627,9 +631,10 @@ class Bench:
                                       "driver": "yamabico_leg/KinematicSimulator",
                                       "odom_frame": name + "/odom",
                                       "base_frame": name + "/base_link"})
-        rows = {}
+        rows, failures = {}, {}
+        machine = self.machine()
         for kind in ("nodelet", "process"):
-            log("fleet: %d robots as %ss" % (robots, kind))
+            log("fleet: %d robots, %s" % (robots, "nodelets in one manager" if kind == "nodelet" else "processes"))
             started = time.monotonic()
             if kind == "nodelet":
                 manager = self.spawn([NODELET_MANAGER, "manager", "__name:=leg_manager"], "/",
@@ -654,19 +659,56 @@ class Bench:
                                   cpu_seconds(probe_pid)))
 
             log("fleet: all %d moving, %d x %.0f s" % (robots, windows, seconds))
+            drives = []
+            before = (time.monotonic(), sum(cpu_seconds(p) for p in pids))
             try:
-                drives = []
                 self.probe_run(["drive", str(seconds), str(windows)] + namespaces,
                                "fleet." + kind, lambda obj, pid: (
                                    on_line(obj, pid),
-                                   drives.append(obj) if obj["mode"] == "drive" else None))
+                                   drives.append(obj) if obj["mode"] == "drive" else None),
+                               timeout=200 if kind == "process" else 900)
+            except RuntimeError as e:
+                with open(os.path.join(self.out, "probe.fleet.%s.err" % kind)) as f:
+                    why = f.read().strip().splitlines()
+                failures[kind] = "`node_probe drive` did not finish in %d s (%s)" % (
+                    200 if kind == "process" else 900,
+                    why[-1] if why else "stopped: it had not yet connected to every robot's "
+                    "topics, so no window was measured")
+                log("fleet: %s" % failures[kind])
+                after = (time.monotonic(), sum(cpu_seconds(p) for p in pids))
+                failures[kind] += (
+                    "; meanwhile (the robots idle, waiting for the probe) they used %.1f%% of "
+                    "one core in all (%.2f%% each) over %.0f s" % (
+                        100 * (after[1] - before[1]) / (after[0] - before[0]),
+                        100 * (after[1] - before[1]) / (after[0] - before[0]) / robots,
+                        after[0] - before[0]))
             finally:
                 if kind == "nodelet":
                     try:
                         self.probe_run(["unload", "/leg_manager"] + namespaces, "fleet.unload")
                     except RuntimeError as e:
                         log("fleet: %s" % e)
+                logs = [path for _, _, path in self.nodes] if kind == "process" else []
                 self.stop_all_quietly()
+            if kind in failures and logs:  # their own lifetime statistics, from their logs
+                lives = []
+                for path in logs:
+                    with open(path) as f:
+                        lines = [line for line in f if SUMMARY.search(line)]
+                    if lines:
+                        lives.append(parse_summary(lines[-1], path))
+                if lives:
+                    failures[kind] += (
+                        "; their own loop statistics over their lives (%d of %d logged them): "
+                        "%d of %d ticks skipped, tick start late p99.9 median %.1f ms, worst "
+                        "%.1f ms" % (len(lives), robots, sum(int(l["skipped"]) for l in lives),
+                                     sum(int(l["ticks"]) for l in lives),
+                                     statistics.median(l["late_p999"] for l in lives),
+                                     max(l["late_p999"] for l in lives)))
+            if kind in failures or not drives:
+                failures.setdefault(kind, "no window measured")
+                rows[kind] = None
+                continue
             per_robot, master, probe = [], [], []
             for (t0, c0, m0, p0), (t1, c1, m1, p1) in zip(marks[0::2], marks[1::2]):
                 per_robot.append((c1 - c0) / (t1 - t0) / robots)
@@ -682,6 +724,8 @@ class Bench:
                 "late_ticks": sum(int(l["late_ticks"]) for l in loops),
                 "ticks": sum(int(l["ticks"]) for l in loops),
                 "p999": [l["late_p999"] for l in loops],
+                "p999_windows": [max(parse_summary(line, "the probe's output")["late_p999"]
+                                     for line in d["loop_statistics"]) for d in drives],
                 "p99": [l["late_p99"] for l in loops],
                 "max": max(l["late_max"] for l in loops),
                 "status": (min(status_rates), statistics.median(status_rates)),
@@ -689,20 +733,26 @@ class Bench:
                 "tf": statistics.median(d["tf_rate"] for d in drives),
             }
         n, p = rows["nodelet"], rows["process"]
+        failed = failures.get("process", "")
+        if n is None:
+            raise RuntimeError("the nodelet run failed: %s" % failures.get("nodelet"))
         skipped_met = n["skipped"] == 0
         late_met = max(n["p999"]) < 10.0
-        ratio = statistics.median(n["cpu"]) / statistics.median(p["cpu"])
+        ratio = statistics.median(n["cpu"]) / statistics.median(p["cpu"]) if p else None
         self.missed |= not (skipped_met and late_met)
+        baseline = "%d leg_node processes, same run%s" % (
+            robots, "" if p else " (they could not be driven: item 9)")
         self.goals.append(("%d LegNodelets, one manager: skipped ticks" % robots, "0",
-                           "%d (processes: %d)" % (n["skipped"], p["skipped"]), skipped_met,
-                           "%d leg_node processes, same run" % robots))
-        self.goals.append(("%d LegNodelets: tick start late p99.9, worst robot" % robots,
-                           "< 10 ms (one period)", "%.3f ms (processes: %.3f ms)" % (
-                               max(n["p999"]), max(p["p999"])), late_met,
-                           "%d leg_node processes, same run" % robots))
+                           "%d (processes: %s)" % (n["skipped"], p["skipped"] if p else "n/a"),
+                           skipped_met, baseline))
+        self.goals.append(("%d LegNodelets: tick start late p99.9, worst robot-window" % robots,
+                           "< 10 ms (one period)", "%.3f ms, median %.3f (processes: %s)" % (
+                               max(n["p999"]), statistics.median(n["p999"]),
+                               "%.3f ms" % max(p["p999"]) if p else "n/a"), late_met, baseline))
         self.goals.append(("%d LegNodelets: CPU per robot / leg_node process's" % robots, "-",
-                           "%.2f" % ratio, None, "%d leg_node processes, same run" % robots))
-        print("Machine: %s." % self.machine())
+                           "%.2f" % ratio if ratio else "n/a", None, baseline))
+        print("Machine: %s at the start; load average at the end %s." % (
+            machine, self.machine().rsplit("load average ", 1)[1]))
         print()
         print("%d robots in %d namespaces under one master, 100 Hz control, ideal simulator, "
               "status 20 Hz, odom and tf 50 Hz, all moving (one probe, `node_probe drive`, keeps a "
@@ -713,6 +763,9 @@ class Bench:
               "`~loop_statistics` per window (all windows, all robots); CPU: utime + stime of the "
               "manager, or of all the processes, over each window, divided by %d." % (
                   robots, robots, windows, seconds, robots, robots))
+        if failed:
+            print()
+            print("The %d processes: %s." % (robots, failed))
         print()
         print("| what | LegNodelets, one manager | leg_node processes | nodelet / process |")
         print("| --- | ---: | ---: | ---: |")
@@ -721,32 +774,31 @@ class Bench:
             return (fmt + " (" + fmt + "-" + fmt + ")") % (
                 scale * statistics.median(values), scale * min(values), scale * max(values))
 
-        print("| CPU per robot, %% of one core: median of %d windows (range) | %s | %s | %.2f |" % (
-            len(n["cpu"]), rng(n["cpu"], 100), rng(p["cpu"], 100), ratio))
-        print("| all robots, %% of one core (of %d%%) | %.1f%% | %.1f%% | - |" % (
-            100 * os.cpu_count(), 100 * robots * statistics.median(n["cpu"]),
-            100 * robots * statistics.median(p["cpu"])))
-        print("| skipped ticks (goal 0) | %d of %d | %d of %d | - |" % (
-            n["skipped"], n["ticks"], p["skipped"], p["ticks"]))
-        print("| ticks started more than a period late | %d | %d | - |" % (
-            n["late_ticks"], p["late_ticks"]))
-        print("| tick start late p99.9, ms: median robot-window (worst) (goal < 10) | %.3f (%.3f) "
-              "| %.3f (%.3f) | - |" % (statistics.median(n["p999"]), max(n["p999"]),
-                                       statistics.median(p["p999"]), max(p["p999"])))
-        print("| tick start late p99, ms: median (worst); max of all ms | %.3f (%.3f); %.1f | "
-              "%.3f (%.3f); %.1f | - |" % (statistics.median(n["p99"]), max(n["p99"]), n["max"],
-                                           statistics.median(p["p99"]), max(p["p99"]), p["max"]))
-        print("| received leg/status Hz (goal 20): worst / median robot | %.1f / %.1f | %.1f / "
-              "%.1f | - |" % (n["status"] + p["status"]))
-        print("| received odom Hz (goal 50): worst / median robot | %.1f / %.1f | %.1f / %.1f | "
-              "- |" % (n["odom"] + p["odom"]))
-        print("| received /tf transforms per s (goal %d) | %.0f | %.0f | - |" % (
-            50 * robots, n["tf"], p["tf"]))
-        print("| master (rosmaster + rosout), %% of one core | %s | %s | - |" % (
-            rng(n["master"], 100), rng(p["master"], 100)))
-        print("| the probe, %% of one core | %s | %s | - |" % (rng(n["probe"], 100),
-                                                              rng(p["probe"], 100)))
-        print("| all %d up (load or start) | %.0f s | %.0f s | - |" % (robots, n["up"], p["up"]))
+        def row(what, f, ratio_text="-"):
+            print("| %s | %s | %s | %s |" % (what, f(n), f(p) if p else "n/a", ratio_text))
+
+        row("CPU per robot, %% of one core: median of %d windows (range)" % len(n["cpu"]),
+            lambda r: rng(r["cpu"], 100), "%.2f" % ratio if ratio else "n/a")
+        row("all robots, %% of one core (of %d%%)" % (100 * os.cpu_count()),
+            lambda r: "%.1f%%" % (100 * robots * statistics.median(r["cpu"])))
+        row("skipped ticks (goal 0)", lambda r: "%d of %d" % (r["skipped"], r["ticks"]))
+        row("ticks started more than a period late", lambda r: "%d" % r["late_ticks"])
+        row("tick start late p99.9, ms: median robot-window (worst) (goal < 10)",
+            lambda r: "%.3f (%.3f)" % (statistics.median(r["p999"]), max(r["p999"])))
+        row("tick start late p99.9, ms: worst robot, per window",
+            lambda r: " / ".join("%.3f" % w for w in r["p999_windows"]))
+        row("tick start late p99, ms: median (worst); max of all",
+            lambda r: "%.3f (%.3f); %.1f" % (statistics.median(r["p99"]), max(r["p99"]),
+                                             r["max"]))
+        row("received leg/status Hz (goal 20): worst / median robot",
+            lambda r: "%.1f / %.1f" % r["status"])
+        row("received odom Hz (goal 50): worst / median robot",
+            lambda r: "%.1f / %.1f" % r["odom"])
+        row("received /tf transforms per s (goal %d)" % (50 * robots),
+            lambda r: "%.0f" % r["tf"])
+        row("master (rosmaster + rosout), % of one core", lambda r: rng(r["master"], 100))
+        row("the probe, % of one core", lambda r: rng(r["probe"], 100))
+        row("all %d up (load or start)" % robots, lambda r: "%.0f s" % r["up"])
         print()
 
     def stop_all_quietly(self):

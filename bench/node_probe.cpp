@@ -446,7 +446,12 @@ int realtime(const std::string& ns, double sim_seconds) {
 int nodelets(bool load, const std::string& manager, const std::string& type,
              const std::vector<std::string>& namespaces) {
   const std::string service = manager + (load ? "/load_nodelet" : "/unload_nodelet");
-  if (!ros::service::waitForService(service, ros::Duration(30.0))) return fail("no " + service);
+  // Polled rather than waitForService(), which logs to stdout (the JSON's channel).
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (!ros::service::exists(service, false) && Clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (!ros::service::exists(service, false)) return fail("no " + service);
   std::vector<double> seconds;
   for (const std::string& ns : namespaces) {
     const std::string name = (ns == "/" ? "" : ns) + "/leg_node";

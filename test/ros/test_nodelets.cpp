@@ -47,12 +47,13 @@ TEST(Nodelets, TwoInOneManagerAreIndependentAndOneUnloads) {
   EXPECT_EQ(two.reply(1, Reply::TERMINATED).detail, "DDO = 1");
   ASSERT_TRUE(one.waitForRest());
   ASSERT_TRUE(two.waitForRest());
-  // Robot 1 only went straight, robot 2 only turned on the spot.
+  // Robot 1 only went straight, robot 2 only turned on the spot; `and stop` brings each to rest
+  // at its target (the ideal simulator: to rounding).
   const LegStatus s1 = one.lastStatus(), s2 = two.lastStatus();
-  EXPECT_GT(s1.ss, 0.3);
+  EXPECT_NEAR(s1.ss, 0.3, 1e-9);
   EXPECT_EQ(s1.dd, 0.0);
   EXPECT_EQ(s2.ss, 0.0);
-  EXPECT_GT(s2.dd, 1.0);
+  EXPECT_NEAR(s2.dd, 1.0, 1e-9);
 
   // Each publishes odom in its own frames, with its own pose.
   ASSERT_TRUE(one.waitUntil([&] { return odom1.count() > 10 && odom2.count() > 10; }, 10.0));
@@ -60,7 +61,7 @@ TEST(Nodelets, TwoInOneManagerAreIndependentAndOneUnloads) {
   EXPECT_EQ(o1.header.frame_id, "robot1/odom");
   EXPECT_EQ(o1.child_frame_id, "robot1/base_link");
   EXPECT_EQ(o2.header.frame_id, "robot2/odom");
-  EXPECT_GT(o1.pose.pose.position.x, 0.3);
+  EXPECT_NEAR(o1.pose.pose.position.x, 0.3, 1e-9);
   EXPECT_NEAR(o2.pose.pose.position.x, 0.0, 1e-12);
 
   // Unload robot 1 while a long command runs: it gets its final reply (ABORTED, the node shutting
@@ -87,7 +88,7 @@ TEST(Nodelets, TwoInOneManagerAreIndependentAndOneUnloads) {
   ASSERT_TRUE(two.waitForFinal(r3.ids));
   EXPECT_EQ(two.reply(2, Reply::TERMINATED).detail, "SSO = 0.2");
   ASSERT_TRUE(two.waitForRest());
-  EXPECT_GT(two.lastStatus().ss, 0.2);
+  EXPECT_NEAR(two.lastStatus().ss, 0.2, 1e-9);
 }
 
 }  // namespace
