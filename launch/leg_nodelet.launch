@@ -30,8 +30,8 @@
     <node if="$(arg robot_state_publisher)" pkg="robot_state_publisher"
           type="robot_state_publisher" name="robot_state_publisher"/>
     <!-- `nodelet load` asks the manager to load it and unloads it when it is itself stopped. -->
-    <node pkg="nodelet" type="nodelet" name="leg_node" args="load yamabico_leg/LegNodelet /$(arg manager)"
-          output="$(arg output)">
+    <node pkg="nodelet" type="nodelet" name="leg_node"
+          args="load yamabico_leg/LegNodelet /$(arg manager)" output="$(arg output)">
       <rosparam command="load" file="$(arg config)"/>
       <param name="driver" value="$(arg driver)"/>
       <param name="odom_frame" value="$(arg odom_frame)"/>
