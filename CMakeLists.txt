@@ -333,6 +333,23 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---------------------------------------------------------------------------------------------
+# Many hosts and the short soak (README "Multi-host and multi-robot set-up", bench/README.md
+# "Soak"): scripts with their own masters, counted by scripts/test from their JUnit files.
+if(CATKIN_ENABLE_TESTING)
+  # The master, leg_node and a client in three network namespaces joined by a bridge (needs root:
+  # without it the test fails saying so).
+  yamabico_require_test_files(test/ros/test_multi_host.py)
+  catkin_run_tests_target(ros multi_host multi_host.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_multi_host.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multi_host.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
+    DEPENDENCIES leg_node yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
+  # bench/soak.py in short: 1000 commands, every reply checked, odometry against ground truth.
+  yamabico_require_test_files(bench/soak.py)
+  catkin_run_tests_target(ros soak_short soak_short.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/soak.py ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml ${CMAKE_BINARY_DIR}/soak_short --commands 1000 --min-sim-hours 0 --junit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/soak_short.xml"
+    DEPENDENCIES leg_node yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # libFuzzer targets (fuzz/fuzz_*.cpp), clang only and built only on request (EXCLUDE_FROM_ALL):
 # scripts/sanitize builds them in its own clang + ASan + UBSan build, where the core is compiled
 # with -fsanitize=fuzzer-no-link (coverage), and fuzz/run runs them.

@@ -6,9 +6,15 @@
 // Fault injection for tests: the service ~simulator/inject_fault (std_srvs/Trigger) makes the
 // next encoder read fail, and ~simulator/fault_after (seconds after the node started, < 0: never)
 // makes every read after that instant fail.
+// Ground truth (README "Simulator ground truth"): nav_msgs/Odometry on ~simulator/ground_truth,
+// the simulator's true pose (KinematicSimulator::truePose(), from the true wheel motion, never
+// from the encoders), stamped with the simulator's time, at most every kGroundTruthPeriod of
+// simulated time and only while someone subscribes (a check of the topic per read otherwise).
+#include <cmath>
 #include <memory>
 #include <mutex>
 
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -49,6 +55,10 @@ class KinematicSimulatorDriver : public WheelDriver {
     }
     simulator_ = std::make_unique<core::KinematicSimulator>(parameters.tread,
                                                             parameters.wheel_radius, options);
+    ground_truth_ = driver_nh.advertise<nav_msgs::Odometry>("ground_truth", 10);
+    ros::NodeHandle private_nh("~");
+    private_nh.param<std::string>("odom_frame", odom_frame_, "odom");
+    private_nh.param<std::string>("base_frame", base_frame_, "base_link");
     inject_service_ =
         driver_nh.advertiseService("inject_fault", &KinematicSimulatorDriver::injectFault, this);
     ROS_INFO(
@@ -73,10 +83,13 @@ class KinematicSimulatorDriver : public WheelDriver {
       core::WheelReading ignored;
       std::string ignored_error;
       simulator_->read(time, &ignored, &ignored_error);
+      publishGroundTruth();
       *error = "simulated encoder fault (fault_after " + std::to_string(fault_after_) + " s)";
       return false;
     }
-    return simulator_->read(time, reading, error);
+    const bool ok = simulator_->read(time, reading, error);
+    publishGroundTruth();
+    return ok;
   }
 
   bool write(const core::WheelCommand& command, std::string* error) override {
@@ -84,6 +97,25 @@ class KinematicSimulatorDriver : public WheelDriver {
   }
 
  private:
+  static constexpr double kGroundTruthPeriod = 0.1;  // s of simulated time
+
+  // Called from the control thread after each read (ros::Publisher::publish is thread-safe).
+  void publishGroundTruth() {
+    const double now = simulator_->time();
+    if (now < next_ground_truth_ || ground_truth_.getNumSubscribers() == 0) return;
+    next_ground_truth_ = now + kGroundTruthPeriod;
+    const core::PathState& pose = simulator_->truePose();
+    nav_msgs::Odometry msg;
+    msg.header.stamp = toRosTime(now);
+    msg.header.frame_id = odom_frame_;
+    msg.child_frame_id = base_frame_;
+    msg.pose.pose.position.x = pose.x;
+    msg.pose.pose.position.y = pose.y;
+    msg.pose.pose.orientation.z = std::sin(0.5 * pose.theta);
+    msg.pose.pose.orientation.w = std::cos(0.5 * pose.theta);
+    ground_truth_.publish(msg);
+  }
+
   bool injectFault(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_fault_ = "simulated encoder fault (injected)";
@@ -96,6 +128,10 @@ class KinematicSimulatorDriver : public WheelDriver {
   std::mutex mutex_;
   std::string pending_fault_;
   double fault_after_ = -1.0;
+  ros::Publisher ground_truth_;
+  std::string odom_frame_;
+  std::string base_frame_;
+  double next_ground_truth_ = 0.0;     // simulator time of the next ground-truth message
   ros::ServiceServer inject_service_;  // last: shut down first, before what its callback uses
 };
 
