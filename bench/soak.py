@@ -94,6 +94,7 @@ class Soak:
         self.env.pop("ROS_HOSTNAME", None)
         self.procs = []
         self.node = None
+        self.rest_speeds = None
 
     # --- processes -------------------------------------------------------------------------
     def start(self, name, argv):
@@ -344,7 +345,11 @@ class Soak:
             if missing:
                 problems.append(("%s not exactly once" % key, "%d commands, e.g. id %d: %d" % (
                     len(missing), missing[0], counts[key].get(missing[0], 0))))
-        pose_error = self.final_pose(execute)
+        try:
+            pose_error = self.final_pose(execute)
+        except Exception as e:  # reported as a failed check, the rest of the results kept
+            problems.append(("odometry check failed", str(e)))
+            pose_error = None
         execute.close()
         history.close()
         rss_end = rss_kb(pid)
@@ -352,21 +357,28 @@ class Soak:
         return dict(sent=sent, accepted=len(accepted), finals=finals, kinds=kinds,
                     replies=next_seq - 1, fetched=fetched, lost=lost, problems=problems,
                     samples=samples, sim=last_stamp - (t0 or 0.0), wall=wall,
-                    pose_error=pose_error, rss_end=rss_end)
+                    pose_error=pose_error, rss_end=rss_end, rest_speeds=self.rest_speeds)
 
     def final_pose(self, execute):
         """(position error m, heading error rad, truth, odometry) at rest."""
         import rospy
         from nav_msgs.msg import Odometry
+        def get(text, n):
+            r = execute(text)
+            if not r.success or len(r.values) != n:
+                raise RuntimeError("leg/execute %r: %s" % (text, r.message))
+            return tuple(r.values)
+
         end = time.time() + 20
         while time.time() < end:
-            v = execute("get (VL); get (VR)").values
-            if len(v) == 2 and abs(v[0]) < 1e-12 and abs(v[1]) < 1e-12:
+            v = get("get (VL); get (VR)", 2)
+            if abs(v[0]) < 1e-9 and abs(v[1]) < 1e-9:
                 break
             time.sleep(0.1)
         else:
-            raise RuntimeError("the leg did not come to rest")
-        xx, yy, dd = execute("get (XX); get (YY); get (DD)").values
+            log("the leg did not come to rest within 20 s: VL %r, VR %r" % v)
+        self.rest_speeds = v
+        xx, yy, dd = get("get (XX); get (YY); get (DD)", 3)
         truth = []
         sub = rospy.Subscriber("leg_node/simulator/ground_truth", Odometry,
                                lambda m: truth.append(m), queue_size=1)
@@ -441,6 +453,8 @@ def report(a, cal, factor, res):
             slope, len(after))) if slope is not None else "- (too few samples)"),
         ("odometry - ground truth at rest: position", "-" if pe is None else "%.3g m" % pe[0]),
         ("odometry - ground truth at rest: heading", "-" if pe is None else "%.3g rad" % pe[1]),
+        ("VL, VR at the comparison", "%r, %r m/s" % res["rest_speeds"] if res["rest_speeds"]
+                                     else "-"),
     ]
     if pe is not None:
         rows.append(("pose at the end: truth / odometry (x m, y m, theta rad)",

@@ -246,7 +246,10 @@ void PeriodPlanner::planTo(double end) {
     // Handle what was located at this instant, trusting the locator (re-testing the condition
     // at the new state could disagree by rounding and stall). Signals first: an instant may
     // carry both a signal and a termination.
-    const double now = time_ - piece_start;
+    // At large times (hours of simulated time) te may be below half an ulp of time_, which then
+    // does not move although pose and profiler advanced by te: what was located at te is still
+    // here (bench/soak.py found the loop stalling forever there at t = 12643 s).
+    const double now = std::max(time_ - piece_start, te);
     auto here = [&](double t) { return t <= now + kSameInstant * period; };
     auto signalIfHere = [&](Interval interval, const std::optional<IntervalSignals::Crossing>& c) {
       if (!c || !here(c->time)) return;
@@ -289,15 +292,17 @@ void PeriodPlanner::timeoutsHere(bool cmd_vel, bool brain) {
     snapshot(Timeout::kCmdVel);
     units_.safety.endVelocity();
     units_.profiler.setTargets(0.0, 0.0);  // uniform deceleration (doc/contract.md 4.3)
-    units_.log.planNotice(time_, EngineNotice::Kind::kCmdVelTimeout, "cmd_vel: no Twist for " + shortNumber(p.cmd_vel_timeout) +
-                                     " s (cmd_vel_timeout): the wheels decelerate to rest");
+    units_.log.planNotice(time_, EngineNotice::Kind::kCmdVelTimeout,
+                          "cmd_vel: no Twist for " + shortNumber(p.cmd_vel_timeout) +
+                              " s (cmd_vel_timeout): the wheels decelerate to rest");
   }
   if (brain && moving(units_.profiler) && time_ >= units_.safety.brainDeadline(p) - 1e-12) {
     snapshot(Timeout::kBrain);
-    units_.log.planNotice(time_, EngineNotice::Kind::kBrainTimeout, "brain_timeout: nothing from any client for " +
-                                     shortNumber(time_ - units_.safety.lastActivity()) +
-                                     " s (brain_timeout " + shortNumber(p.brain_timeout) +
-                                     " s): stopping");
+    units_.log.planNotice(time_, EngineNotice::Kind::kBrainTimeout,
+                          "brain_timeout: nothing from any client for " +
+                              shortNumber(time_ - units_.safety.lastActivity()) +
+                              " s (brain_timeout " + shortNumber(p.brain_timeout) +
+                              " s): stopping");
     stopHere("brain_timeout");
   }
 }
