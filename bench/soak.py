@@ -477,6 +477,7 @@ def report(a, cal, factor, res):
 
 def write_junit(path, checks, setup_error=None):
     cases = list(checks) if setup_error is None else [("setup", False, setup_error)]
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, "w") as f:
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
         f.write('<testsuite name="soak_short" tests="%d" failures="%d" errors="0">\n' % (

@@ -265,6 +265,7 @@ def main():
             stop(name)
         hosts.remove()
     failures = sum(1 for _, ok, _ in cases if not ok)
+    os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
     with open(results, "w") as f:
         f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
         f.write('<testsuite name="multi_host" tests="%d" failures="%d" errors="0">\n' %
