@@ -95,6 +95,7 @@ class Soak:
         self.procs = []
         self.node = None
         self.rest_speeds = None
+        self.travel = (0.0, 0.0)  # |SS| m and |DD| rad at the end
 
     # --- processes -------------------------------------------------------------------------
     def start(self, name, argv):
@@ -357,7 +358,8 @@ class Soak:
         return dict(sent=sent, accepted=len(accepted), finals=finals, kinds=kinds,
                     replies=next_seq - 1, fetched=fetched, lost=lost, problems=problems,
                     samples=samples, sim=last_stamp - (t0 or 0.0), wall=wall,
-                    pose_error=pose_error, rss_end=rss_end, rest_speeds=self.rest_speeds)
+                    pose_error=pose_error, rss_end=rss_end, rest_speeds=self.rest_speeds,
+                    travel=self.travel)
 
     def final_pose(self, execute):
         """(position error m, heading error rad, truth, odometry) at rest."""
@@ -378,7 +380,8 @@ class Soak:
         else:
             log("the leg did not come to rest within 20 s: VL %r, VR %r" % v)
         self.rest_speeds = v
-        xx, yy, dd = get("get (XX); get (YY); get (DD)", 3)
+        xx, yy, dd, ss = get("get (XX); get (YY); get (DD); get (SS)", 4)
+        self.travel = (abs(ss), abs(dd))
         truth = []
         sub = rospy.Subscriber("leg_node/simulator/ground_truth", Odometry,
                                lambda m: truth.append(m), queue_size=1)
@@ -412,11 +415,17 @@ def report(a, cal, factor, res):
                                         for p in res["problems"]), "ERROR replies: %d" %
                    res["kinds"].get(7, 0)))
     pe = res["pose_error"]
-    checks.append(("odometry_vs_ground_truth", pe is not None and pe[0] <= a.max_pose_error and
-                   pe[1] <= a.max_pose_error,
+    # Relative bounds: the rounding of the leg's sums grows with what they hold (an ulp of DD =
+    # 1.9e5 rad, 40 simulated hours of half turns, is 2.9e-11 rad).
+    bound_xy = a.max_pose_error * (1.0 + res["travel"][0])
+    bound_th = a.max_pose_error * (1.0 + res["travel"][1])
+    checks.append(("odometry_vs_ground_truth", pe is not None and pe[0] <= bound_xy and
+                   pe[1] <= bound_th,
                    "no ground truth on leg_node/simulator/ground_truth" if pe is None else
-                   "position %.3g m, heading %.3g rad (bound %g)" % (pe[0], pe[1],
-                                                                    a.max_pose_error)))
+                   "position %.3g m (bound %.3g m = %g (1 + |SS| %.0f m)), heading %.3g rad "
+                   "(bound %.3g rad = %g (1 + |DD| %.0f rad))" % (
+                       pe[0], bound_xy, a.max_pose_error, res["travel"][0], pe[1], bound_th,
+                       a.max_pose_error, res["travel"][1])))
     if a.max_slope is not None:
         checks.append(("memory_flat", slope is not None and abs(slope) <= a.max_slope,
                        "slope %s kB per simulated hour after the warm-up (bound %g)" % (
@@ -506,7 +515,8 @@ def main():
     p.add_argument("--warmup", type=float, default=0.25)
     p.add_argument("--max-slope", type=float, default=None,
                    help="kB per simulated hour; unset: the slope is reported, not checked")
-    p.add_argument("--max-pose-error", type=float, default=1e-6)
+    p.add_argument("--max-pose-error", type=float, default=1e-10,
+                   help="relative: per m of |SS| (position) and per rad of |DD| (heading)")
     p.add_argument("--junit")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
