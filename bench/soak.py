@@ -422,8 +422,8 @@ def report(a, cal, factor, res):
     checks.append(("odometry_vs_ground_truth", pe is not None and pe[0] <= bound_xy and
                    pe[1] <= bound_th,
                    "no ground truth on leg_node/simulator/ground_truth" if pe is None else
-                   "position %.3g m (bound %.3g m = %g (1 + |SS| %.0f m)), heading %.3g rad "
-                   "(bound %.3g rad = %g (1 + |DD| %.0f rad))" % (
+                   "position %.3g m (bound %.3g m = %g (1 + abs(SS) %.0f m)), heading %.3g rad "
+                   "(bound %.3g rad = %g (1 + abs(DD) %.0f rad))" % (
                        pe[0], bound_xy, a.max_pose_error, res["travel"][0], pe[1], bound_th,
                        a.max_pose_error, res["travel"][1])))
     if a.max_slope is not None:
