@@ -246,7 +246,10 @@ void PeriodPlanner::planTo(double end) {
     // Handle what was located at this instant, trusting the locator (re-testing the condition
     // at the new state could disagree by rounding and stall). Signals first: an instant may
     // carry both a signal and a termination.
-    const double now = time_ - piece_start;
+    // At large times (hours of simulated time) te may be below half an ulp of time_, which then
+    // does not move although pose and profiler advanced by te: what was located at te is still
+    // here (bench/soak.py found the loop stalling forever there at t = 12643 s).
+    const double now = std::max(time_ - piece_start, te);
     auto here = [&](double t) { return t <= now + kSameInstant * period; };
     auto signalIfHere = [&](Interval interval, const std::optional<IntervalSignals::Crossing>& c) {
       if (!c || !here(c->time)) return;
