@@ -193,6 +193,17 @@ class Brain:
                 x, y, yaw_deg = (float(v) for v in item.split())
                 goals.append((x, y, math.radians(yaw_deg)))
         frame = rospy.get_param("~goal_frame", "odom")
+        output_dir = rospy.get_param("~output_dir", "")
+        # The planned path of the last goal: OUTPUT_DIR/.ros_demo_planned once it is published
+        # (scripts/ros_demo shoots rviz then, with the path still ahead of the robot).
+        from nav_msgs.msg import Path
+        planned = threading.Event()
+        last_sent = [None]
+
+        def on_plan(path):
+            if last_sent[0] is not None:
+                planned.set()
+        rospy.Subscriber("leg_planner/predicted_path", Path, on_plan, queue_size=10)
         client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         if not client.wait_for_server(rospy.Duration(30.0)):
             print("demo_brain: no move_base action server (leg_planner) within 30 s", flush=True)
@@ -207,7 +218,12 @@ class Brain:
             goal.target_pose.pose.position.y = y
             goal.target_pose.pose.orientation.z = math.sin(yaw / 2)
             goal.target_pose.pose.orientation.w = math.cos(yaw / 2)
+            if (x, y, yaw) == goals[-1]:
+                time.sleep(0.5)  # the latched path of the previous goal has come
+                last_sent[0] = time.time()
             client.send_goal(goal)
+            if last_sent[0] is not None and output_dir and planned.wait(30.0):
+                open(os.path.join(output_dir, ".ros_demo_planned"), "w").close()
             if not client.wait_for_result(rospy.Duration(timeout)):
                 print("demo_brain: the goal timed out", flush=True)
                 client.cancel_goal()
