@@ -441,6 +441,8 @@ std::optional<std::string> ControlLoop::logDriverFault() {
 }
 
 void ControlLoop::updatePrediction(double t) {
+  // Without a consumer the queue's changes stay marked: a subscriber that comes gets a fresh one.
+  if (prediction_wanted_ && !prediction_wanted_()) return;
   if (!prediction_.due(t)) return;
   const auto start = SteadyClock::now();
   std::vector<core::PathSample> prediction =

@@ -87,6 +87,10 @@ class ControlLoop {
 
   // Main thread: engine time 0 is now. Returns the origin, fixed from then on.
   TimeOrigin restartClock();
+  // Main thread, before start(): the predicted path is computed only while `wanted()` (called
+  // on the control thread, at most once a tick) says someone would see it; it costs a copy of
+  // the engine run to the end of the queue (bench/results.md), nothing when no one listens.
+  void setPredictionWanted(std::function<bool()> wanted) { prediction_wanted_ = std::move(wanted); }
   // Main thread: starts the control thread, which hands its output to `output` (the publish
   // thread must be running already).
   void start(TickOutputQueue* output);
@@ -136,6 +140,7 @@ class ControlLoop {
   double jump_back_ = 0.0;  // s, set by waitForTick()
   PublishRates rates_;
   PredictionPacer prediction_;
+  std::function<bool()> prediction_wanted_;       // empty: always
   std::vector<core::PathSample> unsent_samples_;  // go with the next odometry
   TickOutput pending_;                            // handed off by handOff()
   TickOutputQueue* output_ = nullptr;

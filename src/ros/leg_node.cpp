@@ -21,6 +21,8 @@ bool LegNode::start(std::string* error) {
   sequence_ = std::make_unique<SequenceActionServer>(nh_, control_loop_.get());
   publishers_->setReplyListener(
       [sequence = sequence_.get()](const Reply& reply) { sequence->onReply(reply); });
+  control_loop_->setPredictionWanted(
+      [publishers = publishers_.get()] { return publishers->predictionWanted(); });
   // Engine time 0 is now (loading the plugin took a while); the publish thread first, as it
   // receives what the control thread hands off from its first tick.
   publishers_->setTimeOrigin(control_loop_->restartClock());

@@ -50,6 +50,8 @@ class LegPublishers {
   void setReplyListener(std::function<void(const Reply&)> listener) {
     reply_listener_ = std::move(listener);
   }
+  // Any thread: the predicted path has a consumer (a leg/markers subscriber).
+  bool predictionWanted() const { return path_visualizer_.markersWanted(); }
 
  private:
   const NodeOptions& options_;

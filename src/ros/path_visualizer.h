@@ -43,6 +43,8 @@ class PathVisualizer {
   void setPrediction(std::vector<core::PathSample> prediction, const ros::Time& stamp);
   // leg/path and leg/markers (latched), when someone listens.
   void publish(const ros::Time& stamp);
+  // Any thread: someone listens to leg/markers, where the predicted path is shown.
+  bool markersWanted() const { return marker_publisher_.getNumSubscribers() > 0; }
 
   // The markers of `travelled` and `predicted`, all in `frame`.
   static visualization_msgs::MarkerArray buildMarkers(
