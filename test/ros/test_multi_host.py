@@ -130,18 +130,18 @@ class Hosts:
         for ns in self.names.values():
             self.run("ip", "netns", "add", ns)
             self.made.append(ns)
-            self.run("ip", "-n", ns, "link", "set", "lo", "up")
-        self.run("ip", "-n", br, "link", "add", "br0", "type", "bridge")
-        self.run("ip", "-n", br, "link", "set", "br0", "up")
+            self.run(*netns(ns), "ip", "link", "set", "lo", "up")
+        self.run(*netns(br), "ip", "link", "add", "br0", "type", "bridge")
+        self.run(*netns(br), "ip", "link", "set", "br0", "up")
         for role, host in ROLES.items():
             ns = self.names[role]
             # Both ends made inside the bridge's namespace (no name in the root namespace).
-            self.run("ip", "-n", br, "link", "add", "v" + role, "type", "veth", "peer", "name",
+            self.run(*netns(br), "ip", "link", "add", "v" + role, "type", "veth", "peer", "name",
                      "eth0", "netns", ns)
-            self.run("ip", "-n", br, "link", "set", "v" + role, "master", "br0")
-            self.run("ip", "-n", br, "link", "set", "v" + role, "up")
-            self.run("ip", "-n", ns, "addr", "add", "%s.%d/24" % (SUBNET, host), "dev", "eth0")
-            self.run("ip", "-n", ns, "link", "set", "eth0", "up")
+            self.run(*netns(br), "ip", "link", "set", "v" + role, "master", "br0")
+            self.run(*netns(br), "ip", "link", "set", "v" + role, "up")
+            self.run(*netns(ns), "ip", "addr", "add", "%s.%d/24" % (SUBNET, host), "dev", "eth0")
+            self.run(*netns(ns), "ip", "link", "set", "eth0", "up")
 
     def remove(self):
         for ns in reversed(self.made):
@@ -154,6 +154,13 @@ class Hosts:
                     pass
             subprocess.run(["ip", "netns", "del", ns], stderr=subprocess.DEVNULL)
         self.made = []
+
+
+def netns(ns):
+    """The prefix of a command run in network namespace `ns`. nsenter enters only the network
+    namespace; `ip netns exec` and `ip -n` also remount / and /sys, which fails where / is not a
+    mount point (a chroot: "mount --make-rslave / failed")."""
+    return ["nsenter", "--net=/run/netns/" + ns]
 
 
 def main():
@@ -177,7 +184,7 @@ def main():
 
     def start(name, role, args, hostname=None):
         log = open(os.path.join(work, name + ".log"), "w")
-        procs[name] = subprocess.Popen(["ip", "netns", "exec", hosts.names[role]] + args,
+        procs[name] = subprocess.Popen(netns(hosts.names[role]) + args,
                                        env=env_of(role, hostname), stdout=log,
                                        stderr=subprocess.STDOUT)
         return procs[name]
@@ -200,7 +207,7 @@ def main():
             return ""
 
     def in_ns(role, args, hostname=None, timeout=60):
-        return subprocess.run(["ip", "netns", "exec", hosts.names[role]] + args,
+        return subprocess.run(netns(hosts.names[role]) + args,
                               env=env_of(role, hostname), stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, universal_newlines=True, timeout=timeout)
 
