@@ -52,6 +52,29 @@ def rss_kb(pid):
     return None
 
 
+def write_junit(path, suite, cases, width=22):
+    """The JUnit XML file of `cases` ((name, ok, message), one testcase each) and a line per case
+    on stdout. Returns the number of failed cases."""
+    failures = sum(1 for _, ok, _ in cases if not ok)
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+        f.write('<testsuite name="%s" tests="%d" failures="%d" errors="0">\n' %
+                (suite, len(cases), failures))
+        for name, ok, message in cases:
+            f.write('  <testcase classname="%s" name=%s>\n' % (suite, quoteattr(name)))
+            if ok:
+                f.write("    <system-out>%s</system-out>\n" % escape(message))
+            else:
+                f.write("    <failure message=%s>%s</failure>\n" %
+                        (quoteattr(message.splitlines()[0] if message else ""), escape(message)))
+            f.write("  </testcase>\n")
+        f.write("</testsuite>\n")
+    for name, ok, message in cases:
+        print("%-*s %s  %s" % (width, name, "ok    " if ok else "FAILED",
+                               message.splitlines()[0] if message else ""), flush=True)
+    return failures
+
+
 class Harness:
     """A master on a free port (its environment in self.env, also set in os.environ so that rospy in
     this process uses it), child processes with their logs in a temporary directory."""
@@ -110,22 +133,5 @@ class Harness:
                     p.wait()
 
     def write_results(self, path):
-        failures = sum(1 for _, ok, _ in self.cases if not ok)
-        with open(path, "w") as f:
-            f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
-            f.write('<testsuite name="%s" tests="%d" failures="%d" errors="0">\n' %
-                    (self.name, len(self.cases), failures))
-            for name, ok, message in self.cases:
-                f.write('  <testcase classname="%s" name=%s>\n' % (self.name, quoteattr(name)))
-                if ok:
-                    f.write("    <system-out>%s</system-out>\n" % escape(message))
-                else:
-                    f.write("    <failure message=%s>%s</failure>\n" %
-                            (quoteattr(message.splitlines()[0] if message else ""),
-                             escape(message)))
-                f.write("  </testcase>\n")
-            f.write("</testsuite>\n")
-        for name, ok, message in self.cases:
-            print("%-34s %s  %s" % (name, "ok    " if ok else "FAILED",
-                                    message.splitlines()[0] if message else ""), flush=True)
+        failures = write_junit(path, self.name, self.cases, width=34)
         return 1 if failures or not self.cases else 0

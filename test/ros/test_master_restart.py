@@ -25,10 +25,9 @@ import subprocess
 import sys
 import tempfile
 import time
-from xml.sax.saxutils import escape, quoteattr
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from node_harness import free_port, wait_for_port  # noqa: E402
+from node_harness import free_port, wait_for_port, write_junit  # noqa: E402
 
 REREGISTER_BOUND = 3.0  # s, doc/contract.md 8 "Master restart"
 
@@ -207,23 +206,7 @@ def main():
                     p.wait(timeout=5)
                 except subprocess.TimeoutExpired:
                     p.kill()
-    failures = sum(1 for _, ok, _ in cases if not ok)
-    with open(results, "w") as f:
-        f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
-        f.write('<testsuite name="master_restart" tests="%d" failures="%d" errors="0">\n' %
-                (len(cases), failures))
-        for name, ok, message in cases:
-            f.write('  <testcase classname="master_restart" name=%s>\n' % quoteattr(name))
-            if ok:
-                f.write("    <system-out>%s</system-out>\n" % escape(message))
-            else:
-                f.write("    <failure message=%s>%s</failure>\n" %
-                        (quoteattr(message.splitlines()[0] if message else ""), escape(message)))
-            f.write("  </testcase>\n")
-        f.write("</testsuite>\n")
-    for name, ok, message in cases:
-        print("%-22s %s  %s" % (name, "ok    " if ok else "FAILED", message.splitlines()[0]
-                                if message else ""))
+    failures = write_junit(results, "master_restart", cases)
     return 1 if failures else 0
 
 

@@ -31,7 +31,9 @@ import subprocess
 import sys
 import tempfile
 import time
-from xml.sax.saxutils import escape, quoteattr
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from node_harness import write_junit  # noqa: E402
 
 SUBNET = "10.213.0"
 PORT = 11311
@@ -271,24 +273,8 @@ def main():
         for name in list(procs):
             stop(name)
         hosts.remove()
-    failures = sum(1 for _, ok, _ in cases if not ok)
     os.makedirs(os.path.dirname(os.path.abspath(results)), exist_ok=True)
-    with open(results, "w") as f:
-        f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
-        f.write('<testsuite name="multi_host" tests="%d" failures="%d" errors="0">\n' %
-                (len(cases), failures))
-        for name, ok, message in cases:
-            f.write('  <testcase classname="multi_host" name=%s>\n' % quoteattr(name))
-            if ok:
-                f.write("    <system-out>%s</system-out>\n" % escape(message))
-            else:
-                f.write("    <failure message=%s>%s</failure>\n" %
-                        (quoteattr(message.splitlines()[0] if message else ""), escape(message)))
-            f.write("  </testcase>\n")
-        f.write("</testsuite>\n")
-    for name, ok, message in cases:
-        print("%-22s %s  %s" % (name, "ok    " if ok else "FAILED",
-                                message.splitlines()[0] if message else ""))
+    failures = write_junit(results, "multi_host", cases)
     print("logs: " + work)
     return 1 if failures else 0
 
