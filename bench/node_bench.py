@@ -62,21 +62,38 @@ def stat_times(path):
     return head.split("(", 1)[1], int(fields[11]) / CLK_TCK, int(fields[12]) / CLK_TCK
 
 
+def run_seconds(task_dir):
+    """The scheduler's run time of one thread (its schedstat, in ns), s."""
+    with open(os.path.join(task_dir, "schedstat")) as f:
+        return int(f.read().split()[0]) / 1e9
+
+
 def cpu_seconds(pid, part="both"):
-    """utime + stime (or part "user" / "system") of the whole process (all its threads), s."""
+    """CPU time of the whole process (all its threads), s. "both": the sum of its threads'
+    schedstat run times (ns): utime + stime count in clock ticks (10 ms), which over an 8 s window
+    of a node at 1% is +-12% (bench/README.md). "user" / "system": utime / stime (ticks)."""
+    if part == "both":
+        total = 0.0
+        task_dir = "/proc/%d/task" % pid
+        for tid in os.listdir(task_dir):
+            try:
+                total += run_seconds(os.path.join(task_dir, tid))
+            except OSError:  # a thread that just ended
+                pass
+        return total
     _, user, system = stat_times("/proc/%d/stat" % pid)
-    return {"both": user + system, "user": user, "system": system}[part]
+    return {"user": user, "system": system}[part]
 
 
 def cpu_by_thread(pid):
-    """{thread name: utime + stime seconds} of a process's threads (named threads: leg_control,
+    """{thread name: CPU seconds (schedstat)} of a process's threads (named threads: leg_control,
     leg_publish; roscpp's own threads and the main thread keep the process name)."""
     out = {}
     task_dir = "/proc/%d/task" % pid
     for tid in os.listdir(task_dir):
         try:
-            name, user, system = stat_times(os.path.join(task_dir, tid, "stat"))
-            out[name] = out.get(name, 0.0) + user + system
+            name = stat_times(os.path.join(task_dir, tid, "stat"))[0]
+            out[name] = out.get(name, 0.0) + run_seconds(os.path.join(task_dir, tid))
         except OSError:  # a thread that just ended
             pass
     return out
@@ -333,7 +350,7 @@ class Bench:
                             100 * statistics.median(control), 100 * statistics.median(publish),
                             100 * statistics.median(others), "<= 2%" if goal else "-", met,
                             rates, duration, late))
-        print("CPU of `leg_node` (utime + stime from /proc) with the ideal simulator, status, odom "
+        print("CPU of `leg_node` (the run time of its threads, /proc/PID/task/*/schedstat) with the ideal simulator, status, odom "
               "and tf at 50 Hz and a subscriber on each; \"moving\": a queue of turns, straights "
               "and spins (a transient every 1-3 s, the predicted path redone at each command "
               "start). Several windows back to back: the median is judged, the range shown; \"user "
@@ -587,7 +604,7 @@ class Bench:
               "in /bare (a 100 Hz timer thread, odom + tf at 50 Hz, leg/status at 20 Hz, the same "
               "messages, `leg/command_text` echoed at once as ACCEPTED, STARTED, TERMINATED "
               "replies), both running at once: the probe drives both (a queue of motion commands "
-              "each) over %d windows of %.0f s and the CPU of each process (utime + stime) is "
+              "each) over %d windows of %.0f s and the CPU time of each process (its threads' schedstat run times) is "
               "taken over the same windows; then one probe per node sends %d commands at random "
               "phases, both at once. Only the ratios mean something on this shared machine." % (
                   windows, seconds, trials))
@@ -666,12 +683,12 @@ class Bench:
                                "fleet." + kind, lambda obj, pid: (
                                    on_line(obj, pid),
                                    drives.append(obj) if obj["mode"] == "drive" else None),
-                               timeout=200 if kind == "process" else 900)
+                               timeout=600 if kind == "process" else 900)
             except RuntimeError as e:
                 with open(os.path.join(self.out, "probe.fleet.%s.err" % kind)) as f:
                     why = f.read().strip().splitlines()
                 failures[kind] = "`node_probe drive` did not finish in %d s (%s)" % (
-                    200 if kind == "process" else 900,
+                    600 if kind == "process" else 900,
                     why[-1] if why else "stopped: it had not yet connected to every robot's "
                     "topics, so no window was measured")
                 log("fleet: %s" % failures[kind])
@@ -760,7 +777,7 @@ class Bench:
               "odom of each and /tf) for %d windows of %.0f s: first as `yamabico_leg/LegNodelet`s "
               "in one nodelet manager (`node_probe load`: the manager's load_nodelet service), "
               "then as %d `leg_node` processes, in the same run. Loop figures from each robot's "
-              "`~loop_statistics` per window (all windows, all robots); CPU: utime + stime of the "
+              "`~loop_statistics` per window (all windows, all robots); CPU: the run time (schedstat) of the "
               "manager, or of all the processes, over each window, divided by %d." % (
                   robots, robots, windows, seconds, robots, robots))
         if failed:
@@ -848,7 +865,7 @@ def main():
     if "bare" in options:
         sections.append(("8", "8. leg_node against a bare roscpp node",
                          lambda: bench.compare_bare(options["bare"], *((4.0, 3, 30) if quick
-                                                                       else (8.0, 6, 200)))))
+                                                                       else (8.0, 10, 200)))))
     if "--nodelet" in sys.argv:
         sections.append(("9", "9. %d robots: LegNodelets in one manager against processes" %
                          robots, lambda: bench.fleet(robots, *((4.0, 2) if quick else

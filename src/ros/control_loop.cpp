@@ -140,8 +140,9 @@ TimeOrigin ControlLoop::restartClock() {
   return clock_->origin();
 }
 
-void ControlLoop::start(TickOutputQueue* output) {
+void ControlLoop::start(TickOutputQueue* output, TickPublishers* publishers) {
   output_ = output;
+  publishers_ = publishers;
   diagnostics_.start(SteadyClock::now(), 0.0);
   running_ = true;
   thread_ = std::thread([this] {
@@ -237,7 +238,7 @@ void ControlLoop::OnLoop::reject(const std::string& tag, const std::string& deta
   core::Reply reply = core::makeReply(core::Reply::Kind::kError, loop_.engine_->time(),
                                       loop_.engine_->status(), 0, tag, detail);
   loop_.takeReplies();  // whatever the engine said before it comes first
-  loop_.pending_.replies.push_back(std::move(reply));
+  loop_.unpublished_.push_back(std::move(reply));
 }
 
 std::string ControlLoop::OnLoop::takeLoopStatistics() {
@@ -324,7 +325,7 @@ void ControlLoop::run() {
       // Our own clock may wait for the publish thread: without this, a realtime_factor larger
       // than the machine can serve grows the queue of messages without bound.
       output_->waitBelow(kDrivenPublishBacklog);
-      pending_.clock = t;
+      publishers_->publishClock(clock_->origin().stamp(t));  // before anything stamped at t
     }
     if (k > 0) {
       const double gap = schedule.controlGap(previous, t);
@@ -396,26 +397,32 @@ void ControlLoop::tick(double t) {
 
   std::vector<core::PathSample> samples = engine_->takePathSamples();
   unsent_samples_.insert(unsent_samples_.end(), samples.begin(), samples.end());
-  if (rates_.status.due(t, period_))
-    pending_.status = LegSample{engine_->status(), engine_->time()};
-  if (rates_.odometry.due(t, period_)) {
-    // The travelled path goes to the publish thread with the odometry, not every tick.
+  if (rates_.path.due(t, period_)) {
+    pending_.path_time = t;
     pending_.travelled = std::move(unsent_samples_);
     unsent_samples_.clear();
-    pending_.odometry = LegSample{engine_->status(), engine_->time()};
-    diagnostics_.odometry();
-    if (!driver_->providesJointStates() && tap_->hasReading())
-      pending_.joints = tap_->lastReading();
   }
-  // The replies and the state of this tick go out now, not after a prediction of many commands.
-  handOff();
-  output_->flush();
-  updatePrediction(t);
-  if (rates_.path.due(t, period_)) pending_.path_time = t;
   const auto now = SteadyClock::now();
   if (diagnostics_.due(now)) {
     pending_.diagnostics = diagnostics_.take(now, t, engine_->status(), brain_timed_out_);
   }
+  // The replies go out first, then the state.
+  handOff();
+  output_->flush();
+  const TimeOrigin origin = clock_->origin();
+  if (rates_.status.due(t, period_)) {
+    publishers_->publishStatus(engine_->status(), origin.stamp(engine_->time()));
+  }
+  if (rates_.odometry.due(t, period_)) {
+    publishers_->publishOdometry(engine_->status(), origin.stamp(engine_->time()));
+    diagnostics_.odometry();
+    if (publishers_->publishesJoints() && tap_->hasReading()) {
+      const core::WheelReading& reading = tap_->lastReading();
+      publishers_->publishJoints(reading, origin.stamp(reading.time));
+    }
+  }
+  // A prediction of many commands comes after all of this tick's messages.
+  updatePrediction(t);
   handOff();
   output_->flush();
   timing_.duration.add(secondsSince(start));
@@ -469,11 +476,17 @@ void ControlLoop::takeReplies() {
   for (core::Reply& reply : engine_->takeReplies()) {
     if (reply.kind == core::Reply::Kind::kAccepted) brain_timed_out_ = false;  // a new command
     if (changesQueue(reply.kind)) prediction_.markStale();
-    pending_.replies.push_back(std::move(reply));
+    unpublished_.push_back(std::move(reply));
   }
 }
 
 void ControlLoop::handOff() {
+  if (!unpublished_.empty()) {
+    std::vector<Reply> published = publishers_->publishReplies(unpublished_, clock_->origin());
+    unpublished_.clear();
+    pending_.replies.insert(pending_.replies.end(), std::make_move_iterator(published.begin()),
+                            std::make_move_iterator(published.end()));
+  }
   if (pending_.empty()) return;
   output_->push(std::move(pending_));
   pending_ = TickOutput();

@@ -1,7 +1,9 @@
 // ControlLoop: the control thread and the only owner of the engine and the wheel driver (README,
 // "Time, threads and faults"). It ticks the engine on an ideal schedule (k * period on the
-// LoopClock) and, between ticks, runs the tasks other threads post to it; each tick's output goes
-// to the publish thread as a TickOutput. It never publishes itself.
+// LoopClock) and, between ticks, runs the tasks other threads post to it. The replies and the
+// leg's state (status, odom, tf, joint_states, a driven /clock) it publishes itself through its
+// TickPublishers; the replies as published (for the reply listener), the path and the
+// diagnostics go to the publish thread as a TickOutput.
 //
 // Classes and threads:
 // - ControlLoop: built, loaded, started and stopped on the main thread; post() / call() from any
@@ -32,6 +34,7 @@
 #include "node_options.h"
 #include "request_queue.h"
 #include "tick_output.h"
+#include "tick_publishers.h"
 #include "yamabico_leg/core/leg_engine.h"
 #include "yamabico_leg/wheel_driver.h"
 
@@ -81,7 +84,8 @@ class ControlLoop {
   // /clock), the driver plugin (~driver, initialised with its parameter namespace), the engine.
   // False and `error` on any failure.
   bool load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::string* error);
-  // After load(): the driver publishes joint_states itself; the /clock publisher of a driven clock.
+  // After load(): the driver publishes joint_states itself; the /clock publisher of a driven clock
+  // (for the TickPublishers).
   bool driverProvidesJointStates() const;
   const ros::Publisher& clockPublisher() const { return clock_->clockPublisher(); }
 
@@ -91,9 +95,9 @@ class ControlLoop {
   // on the control thread, at most once a tick) says someone would see it; it costs a copy of
   // the engine run to the end of the queue (bench/results.md), nothing when no one listens.
   void setPredictionWanted(std::function<bool()> wanted) { prediction_wanted_ = std::move(wanted); }
-  // Main thread: starts the control thread, which hands its output to `output` (the publish
-  // thread must be running already).
-  void start(TickOutputQueue* output);
+  // Main thread: starts the control thread, which publishes through `publishers` and hands the
+  // rest of its output to `output` (the publish thread must be running already).
+  void start(TickOutputQueue* output, TickPublishers* publishers);
   // Main thread: ends the control thread, then ABORTs what still runs ("leg_node shutting
   // down") so that every command gets its final reply, handed to the output. True when it
   // aborted something.
@@ -124,8 +128,8 @@ class ControlLoop {
   std::optional<std::string> logDriverFault();
   void updatePrediction(double t);
   void runTask(const Task& task);
-  void takeReplies();  // the engine's replies into pending_
-  void handOff();      // pending_ to the publish thread
+  void takeReplies();  // the engine's replies into unpublished_
+  void handOff();      // publishes unpublished_, hands pending_ to the publish thread
 
   const NodeOptions options_;
   const double period_;
@@ -142,8 +146,10 @@ class ControlLoop {
   PredictionPacer prediction_;
   std::function<bool()> prediction_wanted_;       // empty: always
   std::vector<core::PathSample> unsent_samples_;  // go with the next odometry
+  std::vector<core::Reply> unpublished_;          // published by handOff()
   TickOutput pending_;                            // handed off by handOff()
   TickOutputQueue* output_ = nullptr;
+  TickPublishers* publishers_ = nullptr;
 
   // Loop statistics (control thread; the main thread's after stop()).
   uint64_t ticks_ = 0;

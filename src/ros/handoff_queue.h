@@ -62,9 +62,10 @@ class HandoffQueue {
   }
 
   using Bytes = std::function<std::size_t(const Item&)>;
-  using Absorb = std::function<void(Item& older, Item&& newer)>;
-  // Before start(): `bytes` measures an item, `absorb` merges a newer item into an older one;
-  // items pushed while more than `budget` bytes wait are absorbed into the last waiting one.
+  using Absorb = std::function<bool(Item& older, Item&& newer)>;
+  // Before start(): `bytes` measures an item, `absorb` merges a newer item into an older one
+  // (false: it cannot, and leaves `newer` as it was); items pushed while more than `budget` bytes
+  // wait are absorbed into the last waiting one.
   void setByteBudget(std::size_t budget, Bytes bytes, Absorb absorb) EXCLUDES(mutex_) {
     MutexLock lock(mutex_);
     budget_ = budget;
@@ -78,11 +79,10 @@ class HandoffQueue {
       MutexLock lock(mutex_);
       if (bytes_) {
         const std::size_t size = bytes_(item);
-        if (waiting_bytes_ > budget_ && !items_.empty()) {
-          Item& last = items_.back();
-          waiting_bytes_ -= bytes_(last);
-          absorb_(last, std::move(item));
-          waiting_bytes_ += bytes_(last);
+        Item* last = waiting_bytes_ > budget_ && !items_.empty() ? &items_.back() : nullptr;
+        const std::size_t last_size = last ? bytes_(*last) : 0;
+        if (last && absorb_(*last, std::move(item))) {
+          waiting_bytes_ += bytes_(*last) - last_size;
           ++absorbed_;
         } else {
           items_.push_back(std::move(item));

@@ -13,11 +13,11 @@ bool LegNode::start(std::string* error) {
   if (!loadNodeOptions(nh_, private_nh_, &options_, error)) return false;
   control_loop_ = std::make_unique<ControlLoop>(options_);
   if (!control_loop_->load(nh_, private_nh_, error)) return false;
-  publishers_ = std::make_unique<LegPublishers>(nh_, private_nh_, options_,
-                                                !control_loop_->driverProvidesJointStates(),
-                                                control_loop_->clockPublisher());
+  tick_publishers_ = std::make_unique<TickPublishers>(
+      nh_, options_, !control_loop_->driverProvidesJointStates(), control_loop_->clockPublisher());
+  publishers_ = std::make_unique<LegPublishers>(nh_, private_nh_, options_);
   interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get(),
-                                              &publishers_->replyHistory());
+                                              &tick_publishers_->replyHistory());
   sequence_ = std::make_unique<SequenceActionServer>(nh_, control_loop_.get());
   publishers_->setReplyListener(
       [sequence = sequence_.get()](const Reply& reply) { sequence->onReply(reply); });
@@ -28,9 +28,9 @@ bool LegNode::start(std::string* error) {
   publishers_->setTimeOrigin(control_loop_->restartClock());
   publish_queue_.setByteBudget(kTickOutputQueueBudget, tickOutputBytes, absorbTickOutput);
   publish_queue_.start([this](TickOutput& output) { publishers_->publish(output); }, "leg_publish");
-  control_loop_->start(&publish_queue_);
+  control_loop_->start(&publish_queue_, tick_publishers_.get());
   reconfigure_ = std::make_unique<LegReconfigure>(private_nh_, options_, control_loop_.get(),
-                                                  publishers_.get());
+                                                  tick_publishers_.get());
   reconfigure_->start();
   master_watch_ = MasterWatch::shared();  // everything is advertised now
   started_ = true;

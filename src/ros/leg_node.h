@@ -2,12 +2,15 @@
 // the NodeOptions, builds the units below, connects them and starts and stops their threads:
 //
 //   spinner threads  LegInterface   topic and service callbacks -> ControlLoop::post() / call()
-//   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock
+//   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock;
+//                    TickPublishers leg/reply (+ ReplyHistory), leg/status, odom, tf,
+//                                   joint_states, a driven clock's /clock
 //                    --- TickOutputQueue (HandoffQueue<TickOutput>) --->
-//   publish thread   LegPublishers  messages, tf, /clock; PathVisualizer: leg/path, leg/markers
+//   publish thread   LegPublishers  reply listener, /diagnostics; PathVisualizer: leg/path,
+//                                   leg/markers
 //   spinner threads  SequenceActionServer  leg/sequence goals -> ControlLoop::call() / post();
 //   publish thread                         every published reply -> its goals' feedback, results
-//   spinner threads  LegReconfigure dynamic_reconfigure -> ControlLoop::call(), LegPublishers
+//   spinner threads  LegReconfigure dynamic_reconfigure -> ControlLoop::call(), TickPublishers
 //   master_watch     MasterWatch    re-registers topics and services after a master restart
 //
 // The same class runs as the executable leg_node (leg_node_main.cpp) and as the nodelet
@@ -32,6 +35,7 @@
 #include "node_options.h"
 #include "sequence_action_server.h"
 #include "tick_output.h"
+#include "tick_publishers.h"
 
 namespace yamabico_leg {
 
@@ -59,6 +63,7 @@ class LegNode {
   // Declared in the order they are built; destroyed in reverse (the interface first, so that no
   // callback reaches a loop that is gone).
   std::unique_ptr<ControlLoop> control_loop_;
+  std::unique_ptr<TickPublishers> tick_publishers_;
   std::unique_ptr<LegPublishers> publishers_;
   TickOutputQueue publish_queue_;
   std::unique_ptr<LegInterface> interface_;

@@ -87,7 +87,7 @@ core::LegParameters legParametersFrom(const core::LegParameters& base, const Leg
 }
 
 LegReconfigure::LegReconfigure(const ros::NodeHandle& private_nh, const NodeOptions& options,
-                               ControlLoop* control_loop, LegPublishers* publishers)
+                               ControlLoop* control_loop, TickPublishers* publishers)
     : private_nh_(private_nh),
       base_(options.leg),
       control_loop_(control_loop),

@@ -5,7 +5,7 @@
 // checked against the parameter schema (the loaders' messages) and then handed to the control
 // thread: the motion limits (max_wheel_speed, acceleration, transient, stop_deceleration) apply
 // from the next transient that starts, the timeouts and the status / odometry rates at once, and
-// publish_tf to the publish thread at once. A refused configuration is logged as an ERROR naming
+// publish_tf to the TickPublishers at once. A refused configuration is logged as an ERROR naming
 // the value, and the settings in force are what the server answers and publishes.
 //
 // Classes: LegReconfigure. Threads: built and started on the main thread (after the control loop
@@ -21,8 +21,8 @@
 #include <boost/thread/recursive_mutex.hpp>
 
 #include "control_loop.h"
-#include "leg_publishers.h"
 #include "node_options.h"
+#include "tick_publishers.h"
 #include "yamabico_leg/LegConfig.h"
 
 namespace yamabico_leg {
@@ -38,7 +38,7 @@ core::LegParameters legParametersFrom(const core::LegParameters& base, const Leg
 class LegReconfigure {
  public:
   LegReconfigure(const ros::NodeHandle& private_nh, const NodeOptions& options,
-                 ControlLoop* control_loop, LegPublishers* publishers);
+                 ControlLoop* control_loop, TickPublishers* publishers);
   // Advertises the server (its first callback takes the node's settings as they are).
   void start();
 
@@ -48,7 +48,7 @@ class LegReconfigure {
   ros::NodeHandle private_nh_;
   const core::LegParameters base_;
   ControlLoop* control_loop_;
-  LegPublishers* publishers_;
+  TickPublishers* publishers_;
   LegConfig applied_;  // what is in force (under mutex_)
   bool started_ = false;
   boost::recursive_mutex mutex_;

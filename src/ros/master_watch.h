@@ -28,7 +28,7 @@ namespace yamabico_leg {
 
 class MasterWatch {
  public:
-  explicit MasterWatch(ros::WallDuration period = ros::WallDuration(0.5));
+  explicit MasterWatch(ros::WallDuration period = ros::WallDuration(1.0));
   ~MasterWatch();
   MasterWatch(const MasterWatch&) = delete;
   MasterWatch& operator=(const MasterWatch&) = delete;

@@ -52,7 +52,11 @@ PathVisualizer::PathVisualizer(ros::NodeHandle& nh, const std::string& frame, in
     : frame_(frame),
       travelled_(max_poses),
       path_publisher_(nh.advertise<nav_msgs::Path>("leg/path", 1, true)),
-      marker_publisher_(nh.advertise<visualization_msgs::MarkerArray>("leg/markers", 10, true)) {}
+      marker_publisher_(nh.advertise<visualization_msgs::MarkerArray>(
+          "leg/markers", 10,
+          [this](const ros::SingleSubscriberPublisher&) { ++marker_subscribers_; },
+          [this](const ros::SingleSubscriberPublisher&) { --marker_subscribers_; },
+          ros::VoidConstPtr(), true)) {}
 
 void PathVisualizer::setPrediction(std::vector<core::PathSample> prediction,
                                    const ros::Time& stamp) {

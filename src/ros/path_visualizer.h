@@ -6,6 +6,7 @@
 // on the publish thread (owned by LegPublishers).
 #pragma once
 
+#include <atomic>
 #include <deque>
 #include <string>
 #include <vector>
@@ -43,8 +44,11 @@ class PathVisualizer {
   void setPrediction(std::vector<core::PathSample> prediction, const ros::Time& stamp);
   // leg/path and leg/markers (latched), when someone listens.
   void publish(const ros::Time& stamp);
-  // Any thread: someone listens to leg/markers, where the predicted path is shown.
-  bool markersWanted() const { return marker_publisher_.getNumSubscribers() > 0; }
+  // Any thread: someone listens to leg/markers, where the predicted path is shown. An atomic kept
+  // by the publisher's connect and disconnect callbacks: the control thread asks at every tick,
+  // and getNumSubscribers() takes roscpp's lock of all topics, which its transport thread holds
+  // at every wake-up (bench/results.md, item 8).
+  bool markersWanted() const { return marker_subscribers_.load() > 0; }
 
   // The markers of `travelled` and `predicted`, all in `frame`.
   static visualization_msgs::MarkerArray buildMarkers(
@@ -56,6 +60,7 @@ class PathVisualizer {
   TimeOrigin origin_;
   TravelledPath travelled_;
   std::vector<core::PathSample> predicted_;
+  std::atomic<int> marker_subscribers_{0};  // spinner threads write, any thread reads
   ros::Publisher path_publisher_;
   ros::Publisher marker_publisher_;
 };

@@ -15,8 +15,9 @@ std::size_t ReplyHistory::replyBytes(const Reply& reply) {
 
 void ReplyHistory::add(const Reply& reply) {
   const std::size_t size = replyBytes(reply);
+  auto kept = std::make_shared<const Reply>(reply);
   MutexLock lock(mutex_);
-  entries_.push_back(Entry{reply, size});
+  entries_.push_back(Entry{std::move(kept), size});
   bytes_ += size;
   newest_ = reply.seq;
   while (entries_.size() > 1 && (entries_.size() > max_replies_ || bytes_ > max_bytes_)) {
@@ -27,19 +28,24 @@ void ReplyHistory::add(const Reply& reply) {
 
 ReplyHistory::Since ReplyHistory::since(uint64_t seq) const {
   Since result;
-  MutexLock lock(mutex_);
-  result.newest = newest_;
-  if (entries_.empty()) {
-    result.oldest = newest_ + 1;
-    return result;
+  std::vector<std::shared_ptr<const Reply>> wanted;
+  {
+    MutexLock lock(mutex_);
+    result.newest = newest_;
+    if (entries_.empty()) {
+      result.oldest = newest_ + 1;
+      return result;
+    }
+    const uint64_t oldest = entries_.front().reply->seq;
+    result.oldest = oldest;
+    if (seq >= newest_) return result;
+    // Seqs are contiguous: the first one wanted is at index (seq + 1 - oldest), or 0.
+    const std::size_t first = seq < oldest ? 0 : static_cast<std::size_t>(seq + 1 - oldest);
+    wanted.reserve(entries_.size() - first);
+    for (std::size_t i = first; i < entries_.size(); ++i) wanted.push_back(entries_[i].reply);
   }
-  const uint64_t oldest = entries_.front().reply.seq;
-  result.oldest = oldest;
-  if (seq >= newest_) return result;
-  // Seqs are contiguous: the first one wanted is at index (seq + 1 - oldest), or 0.
-  const std::size_t first = seq < oldest ? 0 : static_cast<std::size_t>(seq + 1 - oldest);
-  result.replies.reserve(entries_.size() - first);
-  for (std::size_t i = first; i < entries_.size(); ++i) result.replies.push_back(entries_[i].reply);
+  result.replies.reserve(wanted.size());
+  for (const auto& reply : wanted) result.replies.push_back(*reply);
   return result;
 }
 

@@ -6,13 +6,17 @@
 // serialized length of the replies kept): adding a reply beyond either bound evicts the oldest.
 // The newest reply is always kept, even alone above the byte budget.
 //
-// Classes: ReplyHistory. Threads: add() on the publish thread (in publish order, seq 1, 2, ...);
-// since() / newest() / size() / bytes() from any thread (leg/replies on a spinner thread).
+// Classes: ReplyHistory. Threads: add() on the control thread (in publish order, seq 1, 2, ...);
+// since() / newest() / size() / bytes() from any thread (leg/replies on a spinner thread). since()
+// holds the lock only to take shared pointers to the replies it returns, so that a client asking
+// for all 10000 kept replies does not hold up the control thread's next add() while they are
+// copied.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <vector>
 
 #include "thread_annotations.h"
@@ -50,7 +54,7 @@ class ReplyHistory {
 
  private:
   struct Entry {
-    Reply reply;
+    std::shared_ptr<const Reply> reply;
     std::size_t bytes;
   };
   const std::size_t max_replies_;

@@ -6,24 +6,12 @@
 #include <memory>
 
 namespace yamabico_leg {
-namespace {
-
-class JobCallback : public ros::CallbackInterface {
- public:
-  explicit JobCallback(RequestQueue::Job job) : job_(std::move(job)) {}
-  CallResult call() override {
-    job_();
-    return Success;
-  }
-
- private:
-  RequestQueue::Job job_;
-};
-
-}  // namespace
-
 void RequestQueue::post(Job job) {
-  queue_.addCallback(boost::make_shared<JobCallback>(std::move(job)));
+  {
+    MutexLock lock(mutex_);
+    jobs_.push_back(std::move(job));
+  }
+  posted_.notify_one();
 }
 
 bool RequestQueue::call(Job job, double timeout, std::string* error) {
@@ -54,7 +42,16 @@ bool RequestQueue::call(Job job, double timeout, std::string* error) {
 }
 
 void RequestQueue::runAvailable(double timeout) {
-  queue_.callAvailable(ros::WallDuration(timeout));
+  std::vector<Job> jobs;
+  {
+    MutexLock lock(mutex_);
+    if (jobs_.empty() && timeout > 0.0) {
+      posted_.wait_for(lock, std::chrono::duration<double>(timeout),
+                       [this]() NO_THREAD_SAFETY_ANALYSIS { return !jobs_.empty(); });
+    }
+    jobs.swap(jobs_);
+  }
+  for (Job& job : jobs) job();
 }
 
 }  // namespace yamabico_leg

@@ -5,6 +5,7 @@
 // Classes: Mutex, MutexLock. Threads: any (they are the locks themselves).
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 
@@ -32,12 +33,12 @@ class CAPABILITY("mutex") Mutex {
   void unlock() RELEASE() { mutex_.unlock(); }
 
  private:
+  friend class ConditionVariable;
   std::mutex mutex_;
 };
 
-// Holds a Mutex for its scope. A condition variable waits on it (std::condition_variable_any):
-// the wait releases and re-takes the lock, which the analysis cannot see, hence the
-// NO_THREAD_SAFETY_ANALYSIS on the two methods it calls.
+// Holds a Mutex for its scope. A ConditionVariable waits on it: the wait releases and re-takes
+// the lock, which the analysis cannot see (predicates are marked NO_THREAD_SAFETY_ANALYSIS).
 class SCOPED_CAPABILITY MutexLock {
  public:
   explicit MutexLock(Mutex& mutex) ACQUIRE(mutex) : mutex_(mutex) { mutex_.lock(); }
@@ -49,9 +50,39 @@ class SCOPED_CAPABILITY MutexLock {
   void unlock() NO_THREAD_SAFETY_ANALYSIS { mutex_.unlock(); }
 
  private:
+  friend class ConditionVariable;
   Mutex& mutex_;
 };
 
-using ConditionVariable = std::condition_variable_any;
+// std::condition_variable waiting on a MutexLock's std::mutex itself. (Not
+// std::condition_variable_any, which takes a mutex of its own and copies a shared_ptr at every
+// wait: the control thread waits at every tick, bench/results.md item 8.)
+class ConditionVariable {
+ public:
+  void notify_one() noexcept { cv_.notify_one(); }
+  void notify_all() noexcept { cv_.notify_all(); }
+
+  template <typename Predicate>
+  void wait(MutexLock& lock, Predicate ready) {
+    Adopted native(lock);
+    cv_.wait(native.lock, ready);
+  }
+  // False when `timeout` passed and `ready()` is still false.
+  template <typename Rep, typename Period, typename Predicate>
+  bool wait_for(MutexLock& lock, const std::chrono::duration<Rep, Period>& timeout,
+                Predicate ready) {
+    Adopted native(lock);
+    return cv_.wait_for(native.lock, timeout, ready);
+  }
+
+ private:
+  // The MutexLock's mutex as a std::unique_lock for the wait, handed back (still locked) after it.
+  struct Adopted {
+    explicit Adopted(MutexLock& held) : lock(held.mutex_.mutex_, std::adopt_lock) {}
+    ~Adopted() { lock.release(); }
+    std::unique_lock<std::mutex> lock;
+  };
+  std::condition_variable cv_;
+};
 
 }  // namespace yamabico_leg

@@ -264,13 +264,13 @@ TEST(HandoffQueue, WaitBelowBlocksWhileTheConsumerIsBehind) {
 }
 
 // doc/contract.md 8 "Sizes": while the consumer is stuck, items beyond the byte budget are
-// absorbed into the last waiting one: every reply kept in order, only the newest status.
+// absorbed into the last waiting one: every reply kept in order, only the newest path time.
 TEST(HandoffQueue, OverItsByteBudgetTickOutputsAreCoalescedKeepingEveryReply) {
   std::promise<void> gate, taken;
   std::shared_future<void> open = gate.get_future().share();
   std::future<void> first_taken = taken.get_future();
   std::vector<uint32_t> ids;
-  std::vector<double> status_times;
+  std::vector<double> path_times;
   int outputs = 0;
   TickOutputQueue queue;
   // A budget of one output: the first pushed output is taken by the consumer (stuck on it), the
@@ -281,14 +281,15 @@ TEST(HandoffQueue, OverItsByteBudgetTickOutputsAreCoalescedKeepingEveryReply) {
         if (outputs == 0) taken.set_value();
         open.wait();
         ++outputs;
-        for (const core::Reply& r : output.replies) ids.push_back(r.command_id);
-        if (output.status) status_times.push_back(output.status->time);
+        for (const Reply& r : output.replies) ids.push_back(r.command_id);
+        if (output.path_time) path_times.push_back(*output.path_time);
       },
       "test_budget");
   auto output = [](uint32_t id, double t) {
     TickOutput o;
-    o.replies.push_back(core::makeReply(core::Reply::Kind::kAccepted, t, core::LegVariables(), id));
-    o.status = LegSample{core::LegVariables(), t};
+    o.replies.emplace_back();
+    o.replies.back().command_id = id;
+    o.path_time = t;
     return o;
   };
   queue.push(output(1, 0.01));
@@ -301,8 +302,45 @@ TEST(HandoffQueue, OverItsByteBudgetTickOutputsAreCoalescedKeepingEveryReply) {
   gate.set_value();
   queue.stop();
   EXPECT_EQ(ids, (std::vector<uint32_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}));  // none dropped
-  EXPECT_EQ(status_times, (std::vector<double>{0.01, 0.1}));  // 1, then the newest (10)
+  EXPECT_EQ(path_times, (std::vector<double>{0.01, 0.1}));  // 1, then the newest (10)
   EXPECT_EQ(outputs, 2);
+}
+
+// An output that brings a new time origin (ROS time jumped back) is never absorbed into an older
+// one: the replies before it are stamped with the old origin, the ones from it on with the new.
+TEST(HandoffQueue, AnOutputWithANewTimeOriginIsQueuedOnItsOwn) {
+  std::promise<void> gate, taken;
+  std::shared_future<void> open = gate.get_future().share();
+  std::future<void> first_taken = taken.get_future();
+  std::vector<std::pair<uint32_t, bool>> seen;  // (first reply's id, brought an origin)
+  TickOutputQueue queue;
+  queue.setByteBudget(1, tickOutputBytes, absorbTickOutput);
+  queue.start(
+      [&, open](TickOutput& output) {
+        if (seen.empty()) taken.set_value();
+        open.wait();
+        seen.emplace_back(output.replies.front().command_id, output.origin.has_value());
+      },
+      "test_origin");
+  auto output = [](uint32_t id) {
+    TickOutput o;
+    o.replies.emplace_back();
+    o.replies.back().command_id = id;
+    return o;
+  };
+  queue.push(output(1));
+  queue.flush();
+  first_taken.wait();
+  queue.push(output(2));  // waits
+  TickOutput jumped = output(3);
+  jumped.origin = TimeOrigin(ros::Time(100.0));
+  queue.push(std::move(jumped));  // over the budget, but not absorbed into 2
+  queue.push(output(4));          // absorbed into 3: stamped with the new origin
+  queue.flush();
+  gate.set_value();
+  queue.stop();
+  EXPECT_EQ(seen, (std::vector<std::pair<uint32_t, bool>>{{1, false}, {2, false}, {3, true}}));
+  EXPECT_EQ(queue.absorbed(), 1u);
 }
 
 TEST(RequestQueue, PostedJobsRunOnTheConsumerThread) {

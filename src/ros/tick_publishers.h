@@ -1,0 +1,79 @@
+// TickPublishers: what the control thread publishes itself, on the tick (or the request) that
+// makes it (README, "Topics" and "Time, threads and faults"): leg/reply (each reply numbered and
+// kept in the ReplyHistory before it is published), a driven clock's /clock, leg/status, odom,
+// the odom -> base transform and joint_states.
+//
+// Why the control thread: roscpp's publish() serializes a message and queues it for roscpp's
+// transport thread; it never waits for a subscriber (a slow one loses its oldest messages beyond
+// the queue size). Handing these messages to the publish thread cost that thread a wake-up at
+// every odometry tick (leg_node used 1.3-1.5 times the CPU of a bare roscpp node with the same
+// outputs) and each reply one wake-up more on its way out (bench/results.md, item 8). What may
+// wait on someone else's lock stays with the publish thread (LegPublishers): the reply listener
+// (leg/sequence, under actionlib's lock, which a goal callback holds while it waits for the
+// control thread), the path and markers, /diagnostics.
+//
+// Classes: TickPublishers. Threads: built (advertising) on the main thread; publishReplies(),
+// publishClock(), publishStatus(), publishOdometry(), publishJoints() on the control thread only
+// (the main thread's after the control thread ended); setPublishTf() and replyHistory() from any
+// thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <ros/node_handle.h>
+#include <ros/publisher.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "node_options.h"
+#include "reply_history.h"
+#include "time_origin.h"
+#include "yamabico_leg/Reply.h"
+#include "yamabico_leg/core/leg_variables.h"
+#include "yamabico_leg/core/reply.h"
+#include "yamabico_leg/core/wheel_interface.h"
+
+namespace yamabico_leg {
+
+class TickPublishers {
+ public:
+  // `clock_publisher`: /clock of a driven clock (empty otherwise). joint_states is advertised
+  // only when `publish_joint_states` (the driver does not publish them itself).
+  TickPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states,
+                 const ros::Publisher& clock_publisher);
+
+  // Each of `replies` as a Reply message stamped through `origin`, with the next seq (1, 2, ...
+  // in publish order, doc/contract.md 7.7), kept in the history, then published on leg/reply.
+  // Returns the messages as published (for the reply listener).
+  std::vector<Reply> publishReplies(const std::vector<core::Reply>& replies,
+                                    const TimeOrigin& origin);
+  // A driven clock's time, before anything stamped with it (no stamp is ever in the future).
+  void publishClock(const ros::Time& now);
+  void publishStatus(const core::LegVariables& status, const ros::Time& stamp);
+  // odom and, while ~publish_tf, the odom -> base transform.
+  void publishOdometry(const core::LegVariables& status, const ros::Time& stamp);
+  // joint_states, when this node publishes them (see the constructor).
+  void publishJoints(const core::WheelReading& reading, const ros::Time& stamp);
+  bool publishesJoints() const { return static_cast<bool>(joint_state_publisher_); }
+  // Any thread (runtime settings, doc/contract.md 7.3): broadcast odom -> base from the next
+  // odometry on, or not.
+  void setPublishTf(bool enabled) { publish_tf_ = enabled; }
+  // Any thread: the replies published, for leg/replies (doc/contract.md 7.7).
+  const ReplyHistory& replyHistory() const { return reply_history_; }
+
+ private:
+  const NodeOptions& options_;
+  std::atomic<bool> publish_tf_;
+  ros::Publisher reply_publisher_;
+  ros::Publisher clock_publisher_;
+  ros::Publisher status_publisher_;
+  ros::Publisher odom_publisher_;
+  ros::Publisher joint_state_publisher_;
+  uint64_t reply_seq_ = 0;  // the seq of the last reply published
+  ReplyHistory reply_history_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // made on first use if off
+};
+
+}  // namespace yamabico_leg
