@@ -481,6 +481,11 @@ if(CATKIN_ENABLE_TESTING)
     LEG_PLANNER_EXECUTABLE="$<TARGET_FILE:leg_planner>")
   add_dependencies(test_ros_planner leg_node yamabico_leg_drivers leg_planner)
   add_rostest(test/ros/planner_motor_lag.test DEPENDENCIES test_ros_planner)
+  # leg_node killed under a goal: the goal ABORTED (a script with its own master).
+  yamabico_require_test_files(test/ros/test_planner_leg_lost.py)
+  catkin_run_tests_target(ros planner_leg_lost planner_leg_lost.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_planner_leg_lost.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/planner_leg_lost.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_planner ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml ${CMAKE_CURRENT_SOURCE_DIR}/config/planner.yaml"
+    DEPENDENCIES leg_node leg_planner yamabico_leg_drivers ${PROJECT_NAME}_generate_messages)
 endif()
 
 # ---------------------------------------------------------------------------------------------

@@ -592,9 +592,9 @@ class Bench:
         lat_goal = bare_p99 + 0.01
         lat_met = leg_p99 <= lat_goal
         self.missed |= not (cpu_met and lat_met)
-        self.goals.append(("leg_node CPU / bare roscpp node CPU (100 Hz, moving)", "<= 1.2",
+        self.goals.append(("8. leg_node CPU / bare roscpp node CPU (100 Hz, moving)", "<= 1.2",
                            "%.2f" % cpu_ratio, cpu_met, "bench/bare_node.cpp, same windows"))
-        self.goals.append(("`leg/command_text` -> STARTED p99", "<= bare echo p99 + 10 ms = %s ms"
+        self.goals.append(("8. `leg/command_text` -> STARTED p99", "<= bare echo p99 + 10 ms = %s ms"
                            % ms(lat_goal), "%s ms" % ms(leg_p99), lat_met,
                            "bare node's echo p99 %s ms, same run" % ms(bare_p99)))
         print("Machine: %s at the start; load average at the end %s." % (
@@ -648,7 +648,7 @@ class Bench:
                                       "driver": "yamabico_leg/KinematicSimulator",
                                       "odom_frame": name + "/odom",
                                       "base_frame": name + "/base_link"})
-        rows, failures = {}, {}
+        rows, failures, idle = {}, {}, {}
         machine = self.machine()
         for kind in ("nodelet", "process"):
             log("fleet: %d robots, %s" % (robots, "nodelets in one manager" if kind == "nodelet" else "processes"))
@@ -669,6 +669,18 @@ class Bench:
                 ["pgrep", "-f", "-P", str(self.master.pid), "rosmaster|rosout"],
                 capture_output=True, text=True).stdout.split()]
 
+            # At rest with no client first (one window, after the registrations settled): the
+            # CPU per robot that is there whether or not anyone drives them.
+            time.sleep(5.0)
+            t0, c0, m0 = (time.monotonic(), sum(cpu_seconds(p) for p in pids),
+                          sum(cpu_seconds(p) for p in master_pids))
+            time.sleep(seconds)
+            t1, c1, m1 = (time.monotonic(), sum(cpu_seconds(p) for p in pids),
+                          sum(cpu_seconds(p) for p in master_pids))
+            idle[kind] = ((c1 - c0) / (t1 - t0) / robots, (m1 - m0) / (t1 - t0))
+            log("fleet: %s at rest: %.2f%% of a core per robot, master %.1f%%" % (
+                kind, 100 * idle[kind][0], 100 * idle[kind][1]))
+
             def on_line(obj, probe_pid):
                 if obj["mode"] in ("drive_window_open", "drive_window_closed"):
                     marks.append((time.monotonic(), sum(cpu_seconds(p) for p in pids),
@@ -683,12 +695,12 @@ class Bench:
                                "fleet." + kind, lambda obj, pid: (
                                    on_line(obj, pid),
                                    drives.append(obj) if obj["mode"] == "drive" else None),
-                               timeout=600 if kind == "process" else 900)
+                               timeout=300 if kind == "process" else 900)
             except RuntimeError as e:
                 with open(os.path.join(self.out, "probe.fleet.%s.err" % kind)) as f:
                     why = f.read().strip().splitlines()
                 failures[kind] = "`node_probe drive` did not finish in %d s (%s)" % (
-                    600 if kind == "process" else 900,
+                    300 if kind == "process" else 900,
                     why[-1] if why else "stopped: it had not yet connected to every robot's "
                     "topics, so no window was measured")
                 log("fleet: %s" % failures[kind])
@@ -756,25 +768,32 @@ class Bench:
         skipped_met = n["skipped"] == 0
         late_met = max(n["p999"]) < 10.0
         ratio = statistics.median(n["cpu"]) / statistics.median(p["cpu"]) if p else None
+        idle_ratio = (idle["nodelet"][0] / idle["process"][0]
+                      if "process" in idle and idle["process"][0] > 0 else None)
         self.missed |= not (skipped_met and late_met)
         baseline = "%d leg_node processes, same run%s" % (
             robots, "" if p else " (they could not be driven: item 9)")
-        self.goals.append(("%d LegNodelets, one manager: skipped ticks" % robots, "0",
+        self.goals.append(("9. %d LegNodelets, one manager: skipped ticks" % robots, "0",
                            "%d (processes: %s)" % (n["skipped"], p["skipped"] if p else "n/a"),
                            skipped_met, baseline))
-        self.goals.append(("%d LegNodelets: tick start late p99.9, worst robot-window" % robots,
+        self.goals.append(("9. %d LegNodelets: tick start late p99.9, worst robot-window" % robots,
                            "< 10 ms (one period)", "%.3f ms, median %.3f (processes: %s)" % (
                                max(n["p999"]), statistics.median(n["p999"]),
                                "%.3f ms" % max(p["p999"]) if p else "n/a"), late_met, baseline))
-        self.goals.append(("%d LegNodelets: CPU per robot / leg_node process's" % robots, "-",
-                           "%.2f" % ratio if ratio else "n/a", None, baseline))
+        self.goals.append(("9. %d LegNodelets: CPU per robot / leg_node process's" % robots, "-",
+                           "at rest %s; moving %s" % (
+                               "%.2f" % idle_ratio if idle_ratio else "n/a",
+                               "%.2f" % ratio if ratio else "n/a"), None,
+                           "%d leg_node processes, same run%s" % (
+                               robots, "" if p else " (at rest only: moving, they could not be "
+                               "driven)")))
         print("Machine: %s at the start; load average at the end %s." % (
             machine, self.machine().rsplit("load average ", 1)[1]))
         print()
         print("%d robots in %d namespaces under one master, 100 Hz control, ideal simulator, "
               "status 20 Hz, odom and tf 50 Hz, all moving (one probe, `node_probe drive`, keeps a "
               "queue of motion commands in every robot and subscribes to leg/reply, leg/status, "
-              "odom of each and /tf) for %d windows of %.0f s: first as `yamabico_leg/LegNodelet`s "
+              "odom of each and /tf) for %d windows of %.0f s, after one window at rest with no client: first as `yamabico_leg/LegNodelet`s "
               "in one nodelet manager (`node_probe load`: the manager's load_nodelet service), "
               "then as %d `leg_node` processes, in the same run. Loop figures from each robot's "
               "`~loop_statistics` per window (all windows, all robots); CPU: the run time (schedstat) of the "
@@ -794,7 +813,14 @@ class Bench:
         def row(what, f, ratio_text="-"):
             print("| %s | %s | %s | %s |" % (what, f(n), f(p) if p else "n/a", ratio_text))
 
-        row("CPU per robot, %% of one core: median of %d windows (range)" % len(n["cpu"]),
+        print("| CPU per robot at rest, no client (one window of %.0f s), %% of one core | %.2f | "
+              "%s | %s |" % (seconds, 100 * idle["nodelet"][0],
+                             "%.2f" % (100 * idle["process"][0]) if "process" in idle else "n/a",
+                             "%.2f" % idle_ratio if idle_ratio else "n/a"))
+        print("| master (rosmaster + rosout) at rest, %% of one core | %.1f | %s | - |" % (
+            100 * idle["nodelet"][1],
+            "%.1f" % (100 * idle["process"][1]) if "process" in idle else "n/a"))
+        row("CPU per robot moving, %% of one core: median of %d windows (range)" % len(n["cpu"]),
             lambda r: rng(r["cpu"], 100), "%.2f" % ratio if ratio else "n/a")
         row("all robots, %% of one core (of %d%%)" % (100 * os.cpu_count()),
             lambda r: "%.1f%%" % (100 * robots * statistics.median(r["cpu"])))

@@ -416,7 +416,7 @@ void ControlLoop::tick(double t) {
   if (rates_.odometry.due(t, period_)) {
     publishers_->publishOdometry(engine_->status(), origin.stamp(engine_->time()));
     diagnostics_.odometry();
-    if (publishers_->publishesJoints() && tap_->hasReading()) {
+    if (publishers_->jointsWanted() && tap_->hasReading()) {
       const core::WheelReading& reading = tap_->lastReading();
       publishers_->publishJoints(reading, origin.stamp(reading.time));
     }

@@ -6,13 +6,14 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 namespace yamabico_leg {
-namespace {
 
 geometry_msgs::Quaternion yawQuaternion(double yaw) {
   tf2::Quaternion q;
   q.setRPY(0.0, 0.0, yaw);
   return tf2::toMsg(q);
 }
+
+namespace {
 
 void fillDiagonal(const CovarianceDiagonal& diagonal, boost::array<double, 36>* covariance) {
   covariance->fill(0.0);

@@ -71,5 +71,7 @@ sensor_msgs::JointState toJointState(const core::WheelReading& reading, const ro
                                      const std::string& left_joint, const std::string& right_joint);
 geometry_msgs::PoseStamped toPoseStamped(const core::PathSample& sample, const ros::Time& stamp,
                                          const std::string& frame);
+// The rotation by `yaw` (rad) about z (REP-103: counter-clockwise seen from above).
+geometry_msgs::Quaternion yawQuaternion(double yaw);
 
 }  // namespace yamabico_leg

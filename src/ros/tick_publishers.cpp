@@ -22,7 +22,9 @@ TickPublishers::TickPublishers(ros::NodeHandle& nh, const NodeOptions& options,
       odom_publisher_(nh.advertise<nav_msgs::Odometry>("odom", 50)),
       reply_history_(static_cast<std::size_t>(options.reply_history)) {
   if (publish_joint_states) {
-    joint_state_publisher_ = nh.advertise<sensor_msgs::JointState>("joint_states", 50);
+    joint_state_publisher_ = nh.advertise<sensor_msgs::JointState>(
+        "joint_states", 50, [this](const ros::SingleSubscriberPublisher&) { ++joint_subscribers_; },
+        [this](const ros::SingleSubscriberPublisher&) { --joint_subscribers_; });
   }
   if (options.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 }

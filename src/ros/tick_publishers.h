@@ -56,7 +56,10 @@ class TickPublishers {
   void publishOdometry(const core::LegVariables& status, const ros::Time& stamp);
   // joint_states, when this node publishes them (see the constructor).
   void publishJoints(const core::WheelReading& reading, const ros::Time& stamp);
-  bool publishesJoints() const { return static_cast<bool>(joint_state_publisher_); }
+  // This node publishes joint_states and someone listens (robot_state_publisher): the message is
+  // built only then. An atomic kept by the publisher's connect and disconnect callbacks, as
+  // getNumSubscribers() takes roscpp's lock of all topics (bench/results.md, item 8).
+  bool jointsWanted() const { return joint_subscribers_.load() > 0; }
   // Any thread (runtime settings, doc/contract.md 7.3): broadcast odom -> base from the next
   // odometry on, or not.
   void setPublishTf(bool enabled) { publish_tf_ = enabled; }
@@ -70,6 +73,7 @@ class TickPublishers {
   ros::Publisher clock_publisher_;
   ros::Publisher status_publisher_;
   ros::Publisher odom_publisher_;
+  std::atomic<int> joint_subscribers_{0};  // spinner threads write, any thread reads
   ros::Publisher joint_state_publisher_;
   uint64_t reply_seq_ = 0;  // the seq of the last reply published
   ReplyHistory reply_history_;

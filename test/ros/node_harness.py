@@ -132,6 +132,18 @@ class Harness:
                     p.kill()
                     p.wait()
 
+    def run(self, results, body):
+        """Runs body() (its checks), an exception out of it one failed testcase "setup"; then stops
+        every child process and writes the JUnit file `results`. Returns the exit status: 1 on a
+        failure or when nothing was checked."""
+        try:
+            body()
+        except Exception as e:
+            self.check("setup", False, str(e))
+        finally:
+            self.stop_all()
+        return self.write_results(results)
+
     def write_results(self, path):
         failures = write_junit(path, self.name, self.cases, width=34)
         return 1 if failures or not self.cases else 0

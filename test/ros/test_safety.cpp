@@ -192,7 +192,9 @@ TEST_F(Safety, StopOnATurnKeepsTheCurvature) {
       EXPECT_NEAR(s.vr, 0.68 - 1.0 * tau, 1e-6) << tau;
       EXPECT_NEAR(s.vl, 0.32 - 0.32 / 0.68 * tau, 1e-6) << tau;
       EXPECT_NEAR(s.vr / s.vl, 0.68 / 0.32, 1e-6) << tau;
-      if (tau > 0.005 && tau < 0.67) EXPECT_EQ(s.mode, LegStatus::STOPPING);
+      if (tau > 0.005 && tau < 0.67) {
+        EXPECT_EQ(s.mode, LegStatus::STOPPING);
+      }
       ++checked;
     } else if (t_rest < 0.0) {
       t_rest = stamp(s);

@@ -26,7 +26,8 @@ REASON = "leg_node shutting down"
 def main():
     results, leg_node, config = sys.argv[1:4]
     h = Harness("sequence_shutdown")
-    try:
+
+    def body():
         h.start_master()
         h.set_params(config, {})
         import actionlib
@@ -74,11 +75,8 @@ def main():
             h.check(name + "_finals", ok, "goal %s finals %s, expected %s" %
                     (name, finals, expected))
         rospy.signal_shutdown("done")
-    except Exception as e:
-        h.check("setup", False, str(e))
-    finally:
-        h.stop_all()
-    return h.write_results(results)
+
+    return h.run(results, body)
 
 
 if __name__ == "__main__":

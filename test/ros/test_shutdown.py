@@ -145,7 +145,8 @@ def run_once(h, leg_node, signame, rospy, base, replies, text_pub):
 def main():
     results, leg_node, config = sys.argv[1:4]
     h = Harness("shutdown")
-    try:
+
+    def body():
         h.start_master()
         h.set_params(config, {"driver": "yamabico_leg/JointTopicDriver",
                               # a loaded machine can delay a JointState by more than 0.25 s
@@ -165,11 +166,8 @@ def main():
             except Exception as e:  # a setup failure is one failed testcase
                 h.check(signame.lower() + "_setup", False, str(e))
         rospy.signal_shutdown("done")
-    except Exception as e:
-        h.check("setup", False, str(e))
-    finally:
-        h.stop_all()
-    return h.write_results(results)
+
+    return h.run(results, body)
 
 
 if __name__ == "__main__":

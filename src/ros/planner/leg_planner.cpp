@@ -9,10 +9,10 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/names.h>
 #include <std_msgs/String.h>
-#include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include "message_conversions.h"
 #include "node_options.h"
 #include "yamabico_leg/core/kinematic_simulator.h"
 #include "yamabico_leg/core/leg_engine.h"
@@ -96,9 +96,7 @@ geometry_msgs::PoseStamped toPoseStamped(const planner::Pose2& pose, const std::
   out.header.stamp = stamp;
   out.pose.position.x = pose.x;
   out.pose.position.y = pose.y;
-  tf2::Quaternion q;
-  q.setRPY(0.0, 0.0, planner::wrapAngle(pose.theta));
-  out.pose.orientation = tf2::toMsg(q);
+  out.pose.orientation = yawQuaternion(planner::wrapAngle(pose.theta));
   return out;
 }
 
@@ -106,6 +104,8 @@ geometry_msgs::PoseStamped toPoseStamped(const planner::Pose2& pose, const std::
 // ideal base after `and stop`; a motor lag only decays towards 0, and what is left moves the robot
 // by speed x lag, far below the planner's tolerances).
 constexpr double kRestSpeed = 1e-6;  // m/s
+// s (wall): leg/sequence's server unreachable this long while a goal runs ends the goal.
+constexpr double kServerLostSeconds = 2.0;
 bool atRest(const LegStatus& s) {
   return s.command_id == 0 && s.queued == 0 && std::abs(s.vr) <= kRestSpeed &&
          std::abs(s.vl) <= kRestSpeed;
@@ -483,7 +483,21 @@ void LegPlanner::runGoal(GoalHandle handle) {
   sequence_goal.text = plan.text;
   sequence_->sendGoal(sequence_goal);
   ros::WallTime next_feedback = ros::WallTime::now();
+  ros::WallTime lost_since;  // zero while leg/sequence's server is connected
   while (!sequence_->getState().isDone()) {
+    // leg_node gone (killed, crashed, its host lost): the sequence goal would never end, nor would
+    // this one. Connection lost for kServerLostSeconds: ABORTED, with what is known.
+    if (!sequence_->isServerConnected()) {
+      const ros::WallTime now = ros::WallTime::now();
+      if (lost_since.isZero()) lost_since = now;
+      if ((now - lost_since).toSec() >= kServerLostSeconds) {
+        abortGoal(handle, "lost leg/sequence's server (" + nh_.resolveName(settings_.leg_node) +
+                              " gone?) while the goal ran; whether the robot stopped is unknown");
+        return;
+      }
+    } else {
+      lost_since = ros::WallTime();
+    }
     if (interrupted(id)) {
       // Its executing command TERMINATED (preempted), its waiting ones CANCELLED
       // (doc/contract.md 7.4); the robot then comes to rest, where the next goal is planned.
