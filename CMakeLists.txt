@@ -340,6 +340,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sequence_outcome test/ros/test_sequence_outcome.cpp)
   target_include_directories(test_sequence_outcome PRIVATE ${YAMABICO_ROS_INCLUDES})
   target_link_libraries(test_sequence_outcome yamabico_leg_ros GTest::gtest_main)
+  # ~master_check_period: the master_watch thread with the default, none with 0, -1 refused.
+  yamabico_require_test_files(test/ros/test_master_check_period.py)
+  catkin_run_tests_target(ros master_check_period master_check_period.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_master_check_period.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/master_check_period.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/leg_node ${CMAKE_CURRENT_SOURCE_DIR}/config/default.yaml"
+    DEPENDENCIES leg_node yamabico_leg_drivers)
   # Shutdown with active goals: a script with its own master, leg_node as a child.
   yamabico_require_test_files(test/ros/test_sequence_shutdown.py)
   catkin_run_tests_target(ros sequence_shutdown sequence_shutdown.xml

@@ -43,6 +43,7 @@ prediction_min_interval: 0.2      # s of robot time between two predictions at m
 drive_clock: false                # with /use_sim_time: the node publishes /clock itself
 realtime_factor: 1.0              # simulated seconds per wall second when driving /clock
 request_timeout: 2.0              # s, how long a service waits for the control loop
+master_check_period: 1.0          # s, how often the master is asked its pid (restart); 0: never
 max_control_gap: 0.5              # s, a longer gap between two ticks while moving stops the leg
 pose_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]   # x y z roll pitch yaw
 twist_covariance_diagonal: [1.0e-3, 1.0e-3, 1.0e+6, 1.0e+6, 1.0e+6, 1.0e-3]  # of odom

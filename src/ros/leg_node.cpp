@@ -32,7 +32,9 @@ bool LegNode::start(std::string* error) {
   reconfigure_ = std::make_unique<LegReconfigure>(private_nh_, options_, control_loop_.get(),
                                                   tick_publishers_.get());
   reconfigure_->start();
-  master_watch_ = MasterWatch::shared();  // everything is advertised now
+  // Everything is advertised now. ~master_check_period 0: no watch (unless another LegNode of
+  // this process runs one).
+  master_watch_ = MasterWatch::shared(ros::WallDuration(options_.master_check_period));
   started_ = true;
   return true;
 }

@@ -60,13 +60,14 @@ void MasterWatch::start() {
   });
 }
 
-std::shared_ptr<MasterWatch> MasterWatch::shared() {
+std::shared_ptr<MasterWatch> MasterWatch::shared(ros::WallDuration period) {
   static std::mutex mutex;
   static std::weak_ptr<MasterWatch> current;
   std::lock_guard<std::mutex> lock(mutex);
   std::shared_ptr<MasterWatch> watch = current.lock();
   if (!watch) {
-    watch = std::make_shared<MasterWatch>();
+    if (period.isZero()) return nullptr;
+    watch = std::make_shared<MasterWatch>(period);
     watch->start();
     current = watch;
   }

@@ -39,8 +39,10 @@ class MasterWatch {
 
   // The process's one started MasterWatch, shared by every LegNode in it (several LegNodelets in
   // one manager: the watch re-registers everything the process has, so one is enough); it stops
-  // when the last holder lets it go. Any thread.
-  static std::shared_ptr<MasterWatch> shared();
+  // when the last holder lets it go. Any thread. The first call makes and starts it with `period`
+  // (later calls share it, whatever period they ask); a zero period: no watch (nullptr), unless
+  // one runs already.
+  static std::shared_ptr<MasterWatch> shared(ros::WallDuration period = ros::WallDuration(1.0));
 
  private:
   void run();

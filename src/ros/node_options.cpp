@@ -83,6 +83,7 @@ bool loadNodeOptions(const ros::NodeHandle& nh, const ros::NodeHandle& p, NodeOp
   o.drive_clock = values.boolean("drive_clock");
   o.realtime_factor = values.number("realtime_factor");
   o.request_timeout = values.number("request_timeout");
+  o.master_check_period = values.number("master_check_period");
   o.max_control_gap = values.number("max_control_gap");
   for (auto [name, diagonal] : {std::make_pair("pose_covariance_diagonal", &o.pose_covariance),
                                 std::make_pair("twist_covariance_diagonal", &o.twist_covariance)}) {

@@ -35,10 +35,11 @@ struct NodeOptions {
   double prediction_step = 0.05;         // s
   double prediction_min_interval = 0.2;  // s of robot time between two predictions
   // Time.
-  bool drive_clock = false;      // with use_sim_time: publish /clock ourselves
-  double realtime_factor = 1.0;  // simulated seconds per wall second when driving /clock
-  double request_timeout = 2.0;  // s (wall) a service waits for the control loop
-  double max_control_gap = 0.5;  // s of engine time between two ticks while moving: a fault
+  bool drive_clock = false;          // with use_sim_time: publish /clock ourselves
+  double realtime_factor = 1.0;      // simulated seconds per wall second when driving /clock
+  double request_timeout = 2.0;      // s (wall) a service waits for the control loop
+  double master_check_period = 1.0;  // s (wall) between two getPid calls to the master; 0: never
+  double max_control_gap = 0.5;      // s of engine time between two ticks while moving: a fault
 };
 
 // Reads the node's private parameters (`private_nh`) and, for a geometry not given there,
