@@ -325,7 +325,7 @@ void ControlLoop::run() {
       // Our own clock may wait for the publish thread: without this, a realtime_factor larger
       // than the machine can serve grows the queue of messages without bound.
       output_->waitBelow(kDrivenPublishBacklog);
-      publishers_->publishClock(clock_->origin().stamp(t));  // before anything stamped at t
+      clock_->publish(t);  // before anything stamped at t
     }
     if (k > 0) {
       const double gap = schedule.controlGap(previous, t);
@@ -482,10 +482,8 @@ void ControlLoop::takeReplies() {
 
 void ControlLoop::handOff() {
   if (!unpublished_.empty()) {
-    std::vector<Reply> published = publishers_->publishReplies(unpublished_, clock_->origin());
+    publishers_->publishReplies(unpublished_, clock_->origin(), &pending_.replies);
     unpublished_.clear();
-    pending_.replies.insert(pending_.replies.end(), std::make_move_iterator(published.begin()),
-                            std::make_move_iterator(published.end()));
   }
   if (pending_.empty()) return;
   output_->push(std::move(pending_));

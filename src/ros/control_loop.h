@@ -84,10 +84,8 @@ class ControlLoop {
   // /clock), the driver plugin (~driver, initialised with its parameter namespace), the engine.
   // False and `error` on any failure.
   bool load(ros::NodeHandle& nh, ros::NodeHandle& private_nh, std::string* error);
-  // After load(): the driver publishes joint_states itself; the /clock publisher of a driven clock
-  // (for the TickPublishers).
+  // After load(): the driver publishes joint_states itself.
   bool driverProvidesJointStates() const;
-  const ros::Publisher& clockPublisher() const { return clock_->clockPublisher(); }
 
   // Main thread: engine time 0 is now. Returns the origin, fixed from then on.
   TimeOrigin restartClock();

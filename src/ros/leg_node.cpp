@@ -13,8 +13,8 @@ bool LegNode::start(std::string* error) {
   if (!loadNodeOptions(nh_, private_nh_, &options_, error)) return false;
   control_loop_ = std::make_unique<ControlLoop>(options_);
   if (!control_loop_->load(nh_, private_nh_, error)) return false;
-  tick_publishers_ = std::make_unique<TickPublishers>(
-      nh_, options_, !control_loop_->driverProvidesJointStates(), control_loop_->clockPublisher());
+  tick_publishers_ =
+      std::make_unique<TickPublishers>(nh_, options_, !control_loop_->driverProvidesJointStates());
   publishers_ = std::make_unique<LegPublishers>(nh_, private_nh_, options_);
   interface_ = std::make_unique<LegInterface>(nh_, private_nh_, control_loop_.get(),
                                               &tick_publishers_->replyHistory());

@@ -4,7 +4,7 @@
 //   spinner threads  LegInterface   topic and service callbacks -> ControlLoop::post() / call()
 //   control thread   ControlLoop    the only owner of engine and driver; ticks on its LoopClock;
 //                    TickPublishers leg/reply (+ ReplyHistory), leg/status, odom, tf,
-//                                   joint_states, a driven clock's /clock
+//                                   joint_states; LoopClock: a driven clock's /clock
 //                    --- TickOutputQueue (HandoffQueue<TickOutput>) --->
 //   publish thread   LegPublishers  reply listener, /diagnostics; PathVisualizer: leg/path,
 //                                   leg/markers

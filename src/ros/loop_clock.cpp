@@ -76,9 +76,7 @@ LoopClock::LoopClock(ros::NodeHandle& nh, ClockMode mode, double realtime_factor
     const ros::WallTime now = ros::WallTime::now();
     origin_ = TimeOrigin(ros::Time(now.sec, now.nsec));
     clock_publisher_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    rosgraph_msgs::Clock clock;
-    clock.clock = origin_.rosTime();
-    clock_publisher_.publish(clock);
+    publish(0.0);
   } else {
     while (rule_.follows_ros_time && ros::ok() && !ros::Time::isValid()) {
       ROS_INFO_ONCE("use_sim_time is set: waiting for /clock (or set ~drive_clock true)");
@@ -88,6 +86,12 @@ LoopClock::LoopClock(ros::NodeHandle& nh, ClockMode mode, double realtime_factor
   }
   jumps_.reset(origin_.rosTime());
   wall_origin_ = std::chrono::steady_clock::now();
+}
+
+void LoopClock::publish(double engine_time) {
+  rosgraph_msgs::Clock clock;
+  clock.clock = origin_.stamp(engine_time);
+  clock_publisher_.publish(clock);
 }
 
 void LoopClock::restart() {

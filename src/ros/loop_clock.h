@@ -128,8 +128,9 @@ class LoopClock {
   const ClockRule& rule() const { return rule_; }
   const TickSchedule& schedule() const { return schedule_; }
   TimeOrigin origin() const { return origin_; }
-  // The /clock publisher of a driven clock (empty otherwise).
-  const ros::Publisher& clockPublisher() const { return clock_publisher_; }
+  // A driven clock: /clock says engine time `engine_time` (before anything stamped with it, so
+  // that no stamp is ever in the future). The control thread at each tick.
+  void publish(double engine_time);
 
   // How late the tick at engine time t starts now, in engine seconds (negative: early).
   double lateness(double t) const;

@@ -1,7 +1,6 @@
 #include "tick_publishers.h"
 
 #include <nav_msgs/Odometry.h>
-#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 
 #include "message_conversions.h"
@@ -10,14 +9,13 @@
 namespace yamabico_leg {
 
 TickPublishers::TickPublishers(ros::NodeHandle& nh, const NodeOptions& options,
-                               bool publish_joint_states, const ros::Publisher& clock_publisher)
+                               bool publish_joint_states)
     : options_(options),
       publish_tf_(options.publish_tf),
       // Replies must never be dropped: a deep publisher queue (roscpp drops the oldest message
       // of a subscriber link beyond it) and, for the subscriber, a deep queue too (README, "A
       // brain of your own").
       reply_publisher_(nh.advertise<Reply>("leg/reply", 100000)),
-      clock_publisher_(clock_publisher),
       status_publisher_(nh.advertise<LegStatus>("leg/status", 10)),
       odom_publisher_(nh.advertise<nav_msgs::Odometry>("odom", 50)),
       reply_history_(static_cast<std::size_t>(options.reply_history)) {
@@ -29,24 +27,15 @@ TickPublishers::TickPublishers(ros::NodeHandle& nh, const NodeOptions& options,
   if (options.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 }
 
-std::vector<Reply> TickPublishers::publishReplies(const std::vector<core::Reply>& replies,
-                                                  const TimeOrigin& origin) {
-  std::vector<Reply> published;
-  published.reserve(replies.size());
+void TickPublishers::publishReplies(const std::vector<core::Reply>& replies,
+                                    const TimeOrigin& origin, std::vector<Reply>* published) {
   for (const core::Reply& reply : replies) {
     // Kept before it is published, so that a client that sees it on leg/reply finds every
     // earlier one in leg/replies.
-    published.push_back(toRos(reply, origin.stamp(reply.time), options_.odom_frame, ++reply_seq_));
-    reply_history_.add(published.back());
-    reply_publisher_.publish(published.back());
+    published->push_back(toRos(reply, origin.stamp(reply.time), options_.odom_frame, ++reply_seq_));
+    reply_history_.add(published->back());
+    reply_publisher_.publish(published->back());
   }
-  return published;
-}
-
-void TickPublishers::publishClock(const ros::Time& now) {
-  rosgraph_msgs::Clock clock;
-  clock.clock = now;
-  clock_publisher_.publish(clock);
 }
 
 void TickPublishers::publishStatus(const core::LegVariables& status, const ros::Time& stamp) {

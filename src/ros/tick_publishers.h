@@ -1,7 +1,7 @@
 // TickPublishers: what the control thread publishes itself, on the tick (or the request) that
 // makes it (README, "Topics" and "Time, threads and faults"): leg/reply (each reply numbered and
-// kept in the ReplyHistory before it is published), a driven clock's /clock, leg/status, odom,
-// the odom -> base transform and joint_states.
+// kept in the ReplyHistory before it is published), leg/status, odom, the odom -> base
+// transform and joint_states (a driven clock's /clock: its LoopClock, on the same thread).
 //
 // Why the control thread: roscpp's publish() serializes a message and queues it for roscpp's
 // transport thread; it never waits for a subscriber (a slow one loses its oldest messages beyond
@@ -13,7 +13,7 @@
 // control thread), the path and markers, /diagnostics.
 //
 // Classes: TickPublishers. Threads: built (advertising) on the main thread; publishReplies(),
-// publishClock(), publishStatus(), publishOdometry(), publishJoints() on the control thread only
+// publishStatus(), publishOdometry(), publishJoints() on the control thread only
 // (the main thread's after the control thread ended); setPublishTf() and replyHistory() from any
 // thread.
 #pragma once
@@ -39,18 +39,15 @@ namespace yamabico_leg {
 
 class TickPublishers {
  public:
-  // `clock_publisher`: /clock of a driven clock (empty otherwise). joint_states is advertised
-  // only when `publish_joint_states` (the driver does not publish them itself).
-  TickPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states,
-                 const ros::Publisher& clock_publisher);
+  // joint_states is advertised only when `publish_joint_states` (the driver does not publish
+  // them itself).
+  TickPublishers(ros::NodeHandle& nh, const NodeOptions& options, bool publish_joint_states);
 
   // Each of `replies` as a Reply message stamped through `origin`, with the next seq (1, 2, ...
-  // in publish order, doc/contract.md 7.7), kept in the history, then published on leg/reply.
-  // Returns the messages as published (for the reply listener).
-  std::vector<Reply> publishReplies(const std::vector<core::Reply>& replies,
-                                    const TimeOrigin& origin);
-  // A driven clock's time, before anything stamped with it (no stamp is ever in the future).
-  void publishClock(const ros::Time& now);
+  // in publish order, doc/contract.md 7.7), kept in the history, then published on leg/reply;
+  // the messages as published are appended to `published` (for the reply listener).
+  void publishReplies(const std::vector<core::Reply>& replies, const TimeOrigin& origin,
+                      std::vector<Reply>* published);
   void publishStatus(const core::LegVariables& status, const ros::Time& stamp);
   // odom and, while ~publish_tf, the odom -> base transform.
   void publishOdometry(const core::LegVariables& status, const ros::Time& stamp);
@@ -70,7 +67,6 @@ class TickPublishers {
   const NodeOptions& options_;
   std::atomic<bool> publish_tf_;
   ros::Publisher reply_publisher_;
-  ros::Publisher clock_publisher_;
   ros::Publisher status_publisher_;
   ros::Publisher odom_publisher_;
   std::atomic<int> joint_subscribers_{0};  // spinner threads write, any thread reads
