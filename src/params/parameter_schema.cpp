@@ -147,7 +147,8 @@ std::vector<ParameterSpec> buildSchema() {
                      "how long a service waits for the control loop"));
   t.push_back(number("master_check_period", 1.0, "s", 0.0, 3600.0, kNode,
                      "how often the node asks the ROS master its pid, to register again after a "
-                     "master restart; 0: never (one watch per process: in a nodelet manager the "
+                     "master restart; 0: never, else at least 0.1 s (one watch per process: in a "
+                     "nodelet manager the "
                      "first LegNodelet's value)"));
   t.push_back(number("max_control_gap", 0.5, "s", 0.01, 3600.0, kNode,
                      "a gap between two control ticks longer than this while moving (a stall, "

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """~master_check_period (README "Time, threads and faults", Master restart): with the default
 (1 s) leg_node runs its `master_watch` thread, with 0 it runs none; a value outside [0, 3600] s
-is refused at start with the schema's message. Looks at the thread names in /proc/PID/task.
+is refused at start with the schema's message, and so is one in (0, 0.1) s. Looks at the thread names in /proc/PID/task.
 
 Starts its own master on a free port. Writes a JUnit XML file and exits 1 on a failure.
 
@@ -48,12 +48,23 @@ def main():
                     "threads %s" % sorted(set(thread_names(node.pid))))
             node.send_signal(signal.SIGINT)
             node.wait(timeout=15)
-        h.set_params(config, {"master_check_period": -1.0})
-        node = h.start("leg_node_bad", [leg_node, "__name:=leg_node"])
-        ended = wait_until(lambda: node.poll() is not None, 30, step=0.05)
-        log = h.log_of("leg_node_bad")
-        h.check("negative_refused", ended and node.returncode != 0 and
-                "~master_check_period" in log, "exit %s, log:\n%s" % (node.returncode, log))
+        # Out of range (the schema), and a period that would poll the master without pause or,
+        # below a nanosecond, silently mean never.
+        # (rosparam reads the value as YAML: "1.0e-6" is a float, "1e-06" a string.)
+        for tag, value, why in (("negative", "-1.0", "in [0, 3600] s, got -1"),
+                                ("huge", "1.0e+308", "in [0, 3600] s, got 1e308"),
+                                ("microsecond", "1.0e-6", "at least 0.1 s, got 1e-06"),
+                                ("denormal", "1.0e-310", "at least 0.1 s, got 1e-310")):
+            h.set_params(config, {"master_check_period": value})
+            node = h.start("leg_node_" + tag, [leg_node, "__name:=leg_node"])
+            ended = wait_until(lambda: node.poll() is not None, 30, step=0.05)
+            log = h.log_of("leg_node_" + tag)
+            h.check(tag + "_refused", ended and node.returncode != 0 and
+                    "~master_check_period must be" in log and why in log,
+                    "exit %s, expected %r, log:\n%s" % (node.returncode, why, log))
+            if not ended:
+                node.kill()
+                node.wait()
 
     return h.run(results, body)
 
