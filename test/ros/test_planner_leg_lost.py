@@ -7,8 +7,11 @@ Starts its own master on a free port, leg_node (KinematicSimulator, config/defau
 leg_planner (config/planner.yaml); sends the move_base goal (3, 0, 0) in odom (about 10 s of
 motion at 0.3 m/s), waits for its first STARTED reply, kills leg_node (SIGKILL: no final reply, no
 goal result). Expected: the goal ABORTED with "lost leg/sequence" in its text, at most 2 s (the
-planner's bound) + 3 s of slack after the kill; then a new leg_node, and the goal (0.2, 0, 0)
-SUCCEEDED. Writes a JUnit XML file and exits 1 on a failure.
+planner's bound) + 3 s of slack after the kill. Then the goal (0.2, 0, 0), sent while a leg status
+at rest arrives on leg/status but no leg/sequence server is up: still ACTIVE 3 s later (the planner
+waits for the server); then a new leg_node, and that goal SUCCEEDED. Last, a second leg_planner
+with rest_timeout 1.5 s, leg_node killed again, a goal with a status at rest but no server: ABORTED
+after 1.5 s (+ 5 s of slack), "not connected within 1.5 s; nothing was sent". Writes a JUnit XML file and exits 1 on a failure.
 
   test_planner_leg_lost.py RESULTS.xml LEG_NODE LEG_PLANNER CONFIG_YAML PLANNER_YAML
 """
@@ -16,6 +19,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -35,12 +39,12 @@ def main():
         import rospy
         from actionlib_msgs.msg import GoalStatus
         from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
-        from yamabico_leg.msg import Reply
+        from yamabico_leg.msg import LegStatus, Reply
         rospy.init_node("planner_leg_lost_probe", anonymous=True, disable_signals=True)
         replies = []
         rospy.Subscriber("leg/reply", Reply, replies.append, queue_size=1000)
         node = h.start("leg_node", [leg_node, "__name:=leg_node"])
-        h.start("leg_planner", [leg_planner, "__name:=leg_planner"])
+        planner = h.start("leg_planner", [leg_planner, "__name:=leg_planner"])
         client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         if not client.wait_for_server(rospy.Duration(30)):
             raise RuntimeError("no move_base server within 30 s\n" + h.log_of("leg_planner"))
@@ -70,13 +74,68 @@ def main():
                                                          h.log_of("leg_planner")))
         h.check("aborted_within_5s", ended and took <= 5.0, "ended %.2f s after the kill" % took)
         h.check("says_why", "lost leg/sequence" in text, "text %r" % text)
-        # A new leg_node at the same name: the planner serves the next goal.
-        h.start("leg_node2", [leg_node, "__name:=leg_node"])
-        client.send_goal(goal(0.2))
+        # The next goal while no leg/sequence server is up, but a leg status at rest arrives (as
+        # from a leg_node that has just started: its status comes before its action server): the
+        # planner must wait for the server, not send the plan into the void (which it did: the
+        # goal then ended ABORTED 2 s later, or, with a leg_node up within those 2 s, never).
+        status_pub = rospy.Publisher("leg/status", LegStatus, queue_size=10)
+
+        class RestStatus:
+            """A leg status at rest (idle, both wheels 0) on leg/status at 20 Hz while it lives."""
+
+            def __enter__(self):
+                self.on = True
+                self.thread = threading.Thread(target=self.publish)
+                self.thread.start()
+                return self
+
+            def publish(self):
+                rest = LegStatus()
+                rest.mode = LegStatus.IDLE
+                while self.on and not rospy.is_shutdown():
+                    rest.header.stamp = rospy.Time.now()
+                    status_pub.publish(rest)
+                    time.sleep(0.05)
+
+            def __exit__(self, *exc):
+                self.on = False
+                self.thread.join()
+
+        with RestStatus():
+            client.send_goal(goal(0.2))
+            time.sleep(3.0)  # past the planner's 2 s bound for a lost server
+            h.check("next_goal_waits_for_the_server", client.get_state() == GoalStatus.ACTIVE,
+                    "state %s, text %r\n%s" % (client.get_state(), client.get_goal_status_text(),
+                                               h.log_of("leg_planner")))
+        # A new leg_node at the same name: the planner sends the waiting goal to it.
+        node2 = h.start("leg_node2", [leg_node, "__name:=leg_node"])
         finished = client.wait_for_result(rospy.Duration(60))
         h.check("next_goal_succeeded", finished and client.get_state() == GoalStatus.SUCCEEDED,
                 "state %s, text %r\n%s" % (client.get_state(), client.get_goal_status_text(),
                                            h.log_of("leg_planner")))
+        # No server within rest_timeout (1.5 s for a second planner): ABORTED, nothing sent.
+        planner.send_signal(signal.SIGINT)
+        planner.wait(timeout=10)
+        h.start("leg_planner2", [leg_planner, "__name:=leg_planner", "_rest_timeout:=1.5"])
+        if not client.wait_for_server(rospy.Duration(30)):
+            raise RuntimeError("no second move_base server within 30 s\n" +
+                               h.log_of("leg_planner2"))
+        node2.send_signal(signal.SIGKILL)
+        node2.wait()
+        time.sleep(0.5)
+        with RestStatus():
+            sent = time.time()
+            client.send_goal(goal(0.4))
+            finished = client.wait_for_result(rospy.Duration(15))
+            took = time.time() - sent
+        text = client.get_goal_status_text()
+        h.check("no_server_aborted_after_rest_timeout",
+                finished and client.get_state() == GoalStatus.ABORTED and 1.5 <= took <= 6.5,
+                "state %s after %.2f s\n%s" % (client.get_state(), took,
+                                                h.log_of("leg_planner2")))
+        h.check("no_server_says_why",
+                "leg/sequence's server (/leg_node) not connected within 1.5 s; nothing was sent"
+                in text, "text %r" % text)
         rospy.signal_shutdown("done")
 
     return h.run(results, body)

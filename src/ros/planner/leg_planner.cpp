@@ -383,6 +383,30 @@ bool LegPlanner::waitForRest(const std::string& id, LegStatus* rest, std::string
   }
 }
 
+bool LegPlanner::waitForServer(const std::string& id, std::string* why) {
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.rest_timeout);
+  bool noted = false;
+  while (true) {
+    if (interrupted(id)) {
+      *why = "interrupted";
+      return false;
+    }
+    if (sequence_->isServerConnected()) return true;
+    if (std::chrono::steady_clock::now() > deadline) {
+      *why = "leg/sequence's server (" + nh_.resolveName(settings_.leg_node) +
+             ") not connected within " + formatNumber(settings_.rest_timeout) + " s";
+      return false;
+    }
+    if (!noted) {
+      noted = true;
+      ROS_INFO("leg_planner: waiting for leg/sequence's server before sending the plan");
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+}
+
 nav_msgs::Path LegPlanner::predictedPath(const std::string& text, const planner::Pose2& start,
                                          const core::LegParameters& leg) const {
   nav_msgs::Path path;
@@ -475,8 +499,13 @@ void LegPlanner::runGoal(GoalHandle handle) {
     handle.setSucceeded(move_base_msgs::MoveBaseResult(), "already at the goal");
     return;
   }
-  if (interrupted(id)) {
-    handle.setCanceled(move_base_msgs::MoveBaseResult(), "preempted before it started");
+  // Interrupted here (a newer goal, a cancel): nothing was sent.
+  if (!waitForServer(id, &error)) {
+    if (error == "interrupted") {
+      handle.setCanceled(move_base_msgs::MoveBaseResult(), "preempted before it started");
+    } else {
+      abortGoal(handle, error + "; nothing was sent");
+    }
     return;
   }
   ExecuteSequenceGoal sequence_goal;

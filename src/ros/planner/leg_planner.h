@@ -87,6 +87,10 @@ class LegPlanner {
   // Waits until the leg is idle and at rest (a status received after the call). False when
   // interrupted or after rest_timeout.
   bool waitForRest(const std::string& id, LegStatus* rest, std::string* why);
+  // Waits until leg/sequence's server is connected (a goal sent before would be lost: a leg_node
+  // that has just started publishes its status before its action server is up). False when
+  // interrupted ("interrupted") or after rest_timeout.
+  bool waitForServer(const std::string& id, std::string* why);
   // The leg's own parameters (tread, acceleration, transient, max_wheel_speed, ...) and its odom
   // frame, read from the leg node's private namespace, as the leg node reads them.
   bool loadLegParameters(core::LegParameters* leg, std::string* odom_frame, std::string* error);
