@@ -5,85 +5,20 @@
 // a change v0 -> v1 covers (v0 + v1) / 2 * |v1 - v0| / a.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "yamabico_leg/core/kinematic_simulator.h"
-#include "yamabico_leg/core/leg_engine.h"
+#include "engine_test_fixture.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
 
 constexpr double kExact = 1e-9;
-using Kind = Reply::Kind;
 
-class CancelCommandsTest : public ::testing::Test {
+class CancelCommandsTest : public EngineTestFixture {
  protected:
   void SetUp() override { build(); }
-  void build() {
-    sim_ = std::make_unique<KinematicSimulator>(params_.tread, params_.wheel_radius,
-                                                SimulatorOptions{});
-    engine_ = std::make_unique<LegEngine>(params_, sim_.get());
-    next_tick_ = 0;
-    replies_.clear();
-  }
-  ExecuteResult exec(const std::string& text) {
-    ExecuteResult result = engine_->execute(text);
-    collect();
-    return result;
-  }
-  double nextTickTime() const { return static_cast<double>(next_tick_) / params_.control_rate; }
-  void tickOnce() {
-    engine_->tick(nextTickTime());
-    ++next_tick_;
-    collect();
-  }
-  void tickTo(double t) {
-    while (nextTickTime() <= t + 1e-12) tickOnce();
-  }
-  bool runUntilIdle(double limit) {
-    while (nextTickTime() <= limit + 1e-12) {
-      tickOnce();
-      if (!engine_->busy() && engine_->atRest()) return true;
-    }
-    return false;
-  }
-  void collect() {
-    for (Reply& r : engine_->takeReplies()) replies_.push_back(std::move(r));
-  }
-  std::vector<Reply> all(Kind kind, uint32_t id) const {
-    std::vector<Reply> out;
-    for (const Reply& r : replies_) {
-      if (r.kind == kind && r.command_id == id) out.push_back(r);
-    }
-    return out;
-  }
-  Reply one(Kind kind, uint32_t id) const {
-    const std::vector<Reply> found = all(kind, id);
-    EXPECT_EQ(found.size(), 1u) << replyKindName(kind) << " of command " << id;
-    return found.empty() ? Reply{} : found.front();
-  }
-  // Index of the reply in replies_ (for the order of replies at one instant).
-  std::size_t indexOf(Kind kind, uint32_t id) const {
-    for (std::size_t i = 0; i < replies_.size(); ++i) {
-      if (replies_[i].kind == kind && replies_[i].command_id == id) return i;
-    }
-    ADD_FAILURE() << "no " << replyKindName(kind) << " of command " << id;
-    return replies_.size();
-  }
-  std::size_t finals(uint32_t id) const {
-    return std::count_if(replies_.begin(), replies_.end(),
-                         [&](const Reply& r) { return r.command_id == id && isFinal(r.kind); });
-  }
-
-  LegParameters params_;
-  std::unique_ptr<KinematicSimulator> sim_;
-  std::unique_ptr<LegEngine> engine_;
-  long next_tick_ = 0;
-  std::vector<Reply> replies_;
 };
 
 TEST_F(CancelCommandsTest, MiddleWaitingCommandCancelledNeighboursRunOn) {

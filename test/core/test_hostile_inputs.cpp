@@ -8,12 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "yamabico_leg/core/kinematic_simulator.h"
-#include "yamabico_leg/core/leg_engine.h"
+#include "engine_test_fixture.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -21,49 +19,19 @@ namespace {
 
 using Kind = Reply::Kind;
 
-class HostileInputTest : public ::testing::Test {
+class HostileInputTest : public EngineTestFixture {
  protected:
-  void SetUp() override {
-    sim_ = std::make_unique<KinematicSimulator>(params_.tread, params_.wheel_radius,
-                                                SimulatorOptions());
-    engine_ = std::make_unique<LegEngine>(params_, sim_.get());
-  }
+  void SetUp() override { build(); }
 
-  ExecuteResult exec(const std::string& text) {
-    ExecuteResult r = engine_->execute(text);
-    collect();
-    return r;
-  }
-
-  void tick() {
-    engine_->tick(static_cast<double>(ticks_) / params_.control_rate);
-    ++ticks_;
-    collect();
+  // Every status value stays finite, whatever the input.
+  void afterTick(double t) override {
     const LegVariables& s = engine_->status();
     for (double v : {s.xx, s.yy, s.dd, s.ss, s.xxo, s.yyo, s.ddo, s.sso, s.vr, s.vl}) {
-      ASSERT_TRUE(std::isfinite(v)) << "non-finite status at tick " << ticks_;
+      ASSERT_TRUE(std::isfinite(v)) << "non-finite status at t = " << t;
     }
   }
 
-  // Ticks until idle and at rest; false after `limit` seconds of simulated time.
-  bool runUntilIdle(double limit) {
-    while (static_cast<double>(ticks_) / params_.control_rate <= limit) {
-      tick();
-      if (::testing::Test::HasFatalFailure()) return false;
-      if (!engine_->busy() && engine_->atRest()) return true;
-    }
-    return false;
-  }
-
-  void collect() {
-    for (Reply& r : engine_->takeReplies()) replies_.push_back(std::move(r));
-  }
-
-  int count(Kind kind) const {
-    int n = 0;
-    for (const Reply& r : replies_) n += r.kind == kind;
-    return n;
-  }
+  int count(Kind kind) const { return static_cast<int>(all(kind).size()); }
 
   const Reply* find(Kind kind, uint32_t id) const {
     for (const Reply& r : replies_) {
@@ -82,12 +50,6 @@ class HostileInputTest : public ::testing::Test {
     EXPECT_TRUE(r.ids.empty()) << text;
     EXPECT_EQ(count(Kind::kAccepted), accepted_before) << text;
   }
-
-  LegParameters params_;
-  std::unique_ptr<KinematicSimulator> sim_;
-  std::unique_ptr<LegEngine> engine_;
-  std::vector<Reply> replies_;
-  long ticks_ = 0;
 };
 
 // Reproducer: `set (SSI, 1e-8); gostraight in 0.4 until SSO = 5 cm and stop` at 100 Hz never ended
@@ -102,7 +64,7 @@ TEST_F(HostileInputTest, IntervalTooSmallForTheRateNeverTruncatesTheMotion) {
     // Rejected whole: it names the interval and nothing runs.
     EXPECT_NE(r.message.find("SSI"), std::string::npos) << r.message;
     EXPECT_EQ(count(Kind::kAccepted), 0);
-    for (int i = 0; i < 100; ++i) tick();
+    for (int i = 0; i < 100; ++i) tickOnce();
     EXPECT_EQ(engine_->status().ss, 0.0);
     return;
   }
@@ -126,7 +88,7 @@ TEST_F(HostileInputTest, IntervalTooSmallForTheRateNeverTruncatesTheMotion) {
 TEST_F(HostileInputTest, TargetsThatWouldOverflowAreRejectedWithoutTouchingTheRunningCommand) {
   const ExecuteResult first = exec("gostraight in 0.2");
   ASSERT_TRUE(first.success);
-  for (int i = 0; i < 50; ++i) tick();
+  for (int i = 0; i < 50; ++i) tickOnce();
   expectRejected("turn with 0.1 in 1e308", "speed");
   expectRejected("turn with 1e-310 in 0.3", "radius");
   MotionCommand c;
@@ -136,7 +98,7 @@ TEST_F(HostileInputTest, TargetsThatWouldOverflowAreRejectedWithoutTouchingTheRu
   const ExecuteResult structured = engine_->execute(c);
   collect();
   EXPECT_FALSE(structured.success);
-  for (int i = 0; i < 50; ++i) tick();
+  for (int i = 0; i < 50; ++i) tickOnce();
   EXPECT_EQ(count(Kind::kAborted), 0);
   EXPECT_EQ(engine_->status().command_id, first.ids[0]);
   // 0.2 m/s reached after 0.4 s; at t = 0.99 s: 0.04 + 0.2 * 0.59 = 0.158 m.
@@ -167,13 +129,13 @@ TEST_F(HostileInputTest, AndStopWithTheTargetBehindTheMotionIsAnError) {
 TEST_F(HostileInputTest, HugeCoordinatesAreRejectedOrKeepOffsetsExact) {
   for (const char* update : {"update (SS, 1e15)", "update (XX, 1e15)", "update (DD, 1e15)"}) {
     SCOPED_TRACE(update);
-    SetUp();
-    replies_.clear();
-    ticks_ = 0;
+    build();
     const ExecuteResult u = exec(update);
     const ExecuteResult r = exec("turn with 1 in 0.3 until XXO = 0.5");
     ASSERT_TRUE(r.success) << r.message;
-    if (!u.success) EXPECT_NE(u.message.find("range"), std::string::npos) << u.message;
+    if (!u.success) {
+      EXPECT_NE(u.message.find("range"), std::string::npos) << u.message;
+    }
     ASSERT_TRUE(runUntilIdle(30.0) || find(Kind::kTerminated, r.ids[0]) != nullptr)
         << "the turn never ended";
     const Reply* done = find(Kind::kTerminated, r.ids[0]);
@@ -188,7 +150,7 @@ TEST_F(HostileInputTest, LargestAcceptedCoordinateKeepsConditionsExact) {
   ASSERT_TRUE(exec("update (SS, 1e6); update (XX, -1e6); update (DD, 1e6)").success);
   const ExecuteResult r = exec("gostraight in 0.3 until SSO = 0.5");
   ASSERT_TRUE(r.success) << r.message;
-  for (int i = 0; i < 400 && !find(Kind::kTerminated, r.ids[0]); ++i) tick();
+  for (int i = 0; i < 400 && !find(Kind::kTerminated, r.ids[0]); ++i) tickOnce();
   const Reply* done = find(Kind::kTerminated, r.ids[0]);
   ASSERT_NE(done, nullptr);
   EXPECT_NEAR(done->status.sso, 0.5, 1e-9);
@@ -217,7 +179,7 @@ TEST_F(HostileInputTest, TagsAreBoundedTo256Bytes) {
   r = engine_->execute(c);
   collect();
   ASSERT_TRUE(r.success) << r.message;
-  tick();
+  tickOnce();
   const Reply* started = find(Kind::kStarted, r.ids[0]);
   ASSERT_NE(started, nullptr);
   EXPECT_EQ(started->tag, std::string(256, 'y'));
@@ -243,10 +205,10 @@ TEST_F(HostileInputTest, IntervalsBelowTheRatesMinimumRejectTheWholeText) {
 // say that nothing executes (it said the command executed). The fuzz input was a
 // `turn with 1e-300 in 1e-314 until CNS`, now out of the radius range.
 TEST_F(HostileInputTest, ACommandEndingWithinTheTickInstantIsNotTheTicksStatus) {
-  tick();
+  tickOnce();
   const ExecuteResult r = exec("gostraight in 1e-13 until CNS");
   ASSERT_TRUE(r.success) << r.message;
-  tick();
+  tickOnce();
   ASSERT_NE(find(Kind::kStarted, r.ids[0]), nullptr);
   ASSERT_NE(find(Kind::kTerminated, r.ids[0]), nullptr);
   EXPECT_EQ(engine_->status().command_id, 0u);
@@ -257,7 +219,7 @@ TEST_F(HostileInputTest, ACommandEndingWithinTheTickInstantIsNotTheTicksStatus) 
 // already, moving forward to SS = 1 can never be reached. The command is ABORTED with
 // "behind the motion", the queue CANCELLED, and the leg idles at rest.
 TEST_F(HostileInputTest, AnAbsoluteAndStopTargetBehindTheMotionAbortsAtTheStart) {
-  tick();
+  tickOnce();
   ASSERT_TRUE(exec("update (SS, 5)").success);
   const ExecuteResult r = exec("gostraight in 0.3 until SS = 1 and stop; gostraight in 0.2");
   ASSERT_TRUE(r.success) << r.message;

@@ -16,15 +16,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <limits>
 #include <map>
-#include <memory>
 #include <regex>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "yamabico_leg/core/kinematic_simulator.h"
+#include "engine_test_fixture.h"
 
 namespace yamabico_leg {
 namespace core {
@@ -39,9 +37,6 @@ constexpr double kTread = 0.36;  // m
 // a / 2 d^2, so a value exact to rounding (1e-12) fixes the instant only to sqrt(2e-12 / a) = 2e-6
 // s. The value is still checked to 1e-9.
 constexpr double kRestInstant = 1e-5;
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-using Kind = Reply::Kind;
 
 std::string lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -66,49 +61,8 @@ constexpr double kTurnT = 0.816;
 constexpr double kTurnW = 0.6;
 constexpr double kTurnRampDD = 0.2448;
 
-class LegEngineTest : public ::testing::Test {
+class LegEngineTest : public EngineTestFixture {
  protected:
-  // (Re)creates the ideal (or configured) simulator and the engine from params_ / sim_options_.
-  void build() {
-    sim_ = std::make_unique<KinematicSimulator>(params_.tread, params_.wheel_radius, sim_options_);
-    engine_ = std::make_unique<LegEngine>(params_, sim_.get());
-    next_tick_ = 0;
-    replies_.clear();
-    ticks_.clear();
-  }
-
-  ExecuteResult exec(const std::string& text) {
-    if (!engine_) build();
-    ExecuteResult result = engine_->execute(text);
-    collect();
-    return result;
-  }
-
-  double nextTickTime() const { return static_cast<double>(next_tick_) / params_.control_rate; }
-
-  void tickOnce() {
-    if (!engine_) build();
-    const double t = nextTickTime();
-    ++next_tick_;
-    engine_->tick(t);
-    collect();
-    ticks_.emplace_back(t, engine_->status());
-  }
-
-  // Ticks at k / rate for every k with k / rate <= t.
-  void tickTo(double t) {
-    while (nextTickTime() <= t + 1e-12) tickOnce();
-  }
-
-  // Ticks at k / rate until the engine is idle and at rest, or until `limit` seconds.
-  bool runUntilIdle(double limit) {
-    while (nextTickTime() <= limit + 1e-12) {
-      tickOnce();
-      if (!engine_->busy() && engine_->atRest()) return true;
-    }
-    return false;
-  }
-
   // The helper of the brief: builds, executes `text`, runs until idle or `limit`.
   ExecuteResult run(const std::string& text, double limit = 60.0) {
     build();
@@ -117,39 +71,8 @@ class LegEngineTest : public ::testing::Test {
     return result;
   }
 
-  void collect() {
-    for (Reply& r : engine_->takeReplies()) replies_.push_back(std::move(r));
-  }
-
-  std::vector<Reply> all(Kind kind) const {
-    std::vector<Reply> out;
-    for (const Reply& r : replies_) {
-      if (r.kind == kind) out.push_back(r);
-    }
-    return out;
-  }
-
-  std::vector<Reply> all(Kind kind, uint32_t id) const {
-    std::vector<Reply> out;
-    for (const Reply& r : replies_) {
-      if (r.kind == kind && r.command_id == id) out.push_back(r);
-    }
-    return out;
-  }
-
-  // The one reply of that kind about command `id`; a failure and a NaN reply when not exactly one.
-  Reply one(Kind kind, uint32_t id) const {
-    const std::vector<Reply> found = all(kind, id);
-    if (found.size() == 1) return found.front();
-    ADD_FAILURE() << "expected exactly one " << replyKindName(kind) << " for command " << id
-                  << ", got " << found.size();
-    Reply missing;
-    missing.time = kNaN;
-    missing.status.xx = missing.status.yy = missing.status.dd = missing.status.ss = kNaN;
-    missing.status.xxo = missing.status.yyo = missing.status.ddo = missing.status.sso = kNaN;
-    missing.status.vr = missing.status.vl = kNaN;
-    return missing;
-  }
+  void afterBuild() override { ticks_.clear(); }
+  void afterTick(double t) override { ticks_.emplace_back(t, engine_->status()); }
 
   // The tick status at (the tick nearest to) time t.
   LegVariables statusAtTick(double t) const {
@@ -160,13 +83,7 @@ class LegEngineTest : public ::testing::Test {
     return LegVariables{};
   }
 
-  LegParameters params_;
-  SimulatorOptions sim_options_;
-  std::unique_ptr<KinematicSimulator> sim_;
-  std::unique_ptr<LegEngine> engine_;
-  long next_tick_ = 0;
   bool idle_ = false;
-  std::vector<Reply> replies_;
   std::vector<std::pair<double, LegVariables>> ticks_;
 };
 

@@ -6,20 +6,16 @@
 // a = 0.5 m/s^2, stop_deceleration 1 m/s^2, synchronized, 100 Hz (ticks at k / 100 s).
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "yamabico_leg/core/kinematic_simulator.h"
-#include "yamabico_leg/core/leg_engine.h"
+#include "engine_test_fixture.h"
 
 namespace yamabico_leg {
 namespace core {
 namespace {
 
-using Kind = Reply::Kind;
 constexpr double kTight = 1e-9;  // speeds at a tick: exact to rounding
 
 Twist twist(double v, double w) {
@@ -29,56 +25,19 @@ Twist twist(double v, double w) {
   return t;
 }
 
-class VelocityAndStopTest : public ::testing::Test {
+class VelocityAndStopTest : public EngineTestFixture {
  protected:
-  void build() {
-    sim_ = std::make_unique<KinematicSimulator>(params_.tread, params_.wheel_radius,
-                                                SimulatorOptions{});
-    engine_ = std::make_unique<LegEngine>(params_, sim_.get());
-    k_ = 0;
-    replies_.clear();
-    notices_.clear();
-  }
-  double nextTick() const { return static_cast<double>(k_) / params_.control_rate; }
-  void tickOnce() {
-    engine_->tick(nextTick());
-    ++k_;
-    collect();
-  }
-  // Ticks at k / rate up to and including t.
-  void tickTo(double t) {
-    while (nextTick() <= t + 1e-12) tickOnce();
-  }
-  void collect() {
-    for (Reply& r : engine_->takeReplies()) replies_.push_back(std::move(r));
-    for (EngineNotice& n : engine_->takeNotices()) notices_.push_back(std::move(n));
-  }
+  using EngineTestFixture::exec;
+  // A text taken at `at` (s): the brain watchdog counts it as activity.
   ExecuteResult exec(const std::string& text, double at) {
     engine_->activity(at);
-    ExecuteResult r = engine_->execute(text);
-    collect();
-    return r;
+    return exec(text);
   }
   TwistResult send(double v, double w, double at) {
     TwistResult r = engine_->velocity(twist(v, w), at);
     collect();
     return r;
   }
-  std::vector<Reply> all(Kind kind) const {
-    std::vector<Reply> out;
-    for (const Reply& r : replies_) {
-      if (r.kind == kind) out.push_back(r);
-    }
-    return out;
-  }
-  const LegVariables& status() const { return engine_->status(); }
-
-  LegParameters params_;
-  std::unique_ptr<KinematicSimulator> sim_;
-  std::unique_ptr<LegEngine> engine_;
-  int k_ = 0;
-  std::vector<Reply> replies_;
-  std::vector<EngineNotice> notices_;
 };
 
 // 7.1: v = 0.2 m/s, w = 0.5 rad/s: rts = 0.2 + 0.5 * 0.18 = 0.29, lts = 0.2 - 0.09 = 0.11 m/s.
