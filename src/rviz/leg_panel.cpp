@@ -1,12 +1,9 @@
 #include "leg_panel.h"
 
 #include <algorithm>
-#include <condition_variable>
-#include <deque>
 #include <limits>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
@@ -26,6 +23,7 @@
 #include <QVBoxLayout>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "call_lanes.h"
 #include "message_conversions.h"
 #include "panel_text.h"
 #include "reply_text.h"
@@ -38,52 +36,8 @@ namespace yamabico_leg {
 const QColor kErrorMark(255, 80, 80);
 // Replies published before the panel started that it lists (if the node still keeps them).
 constexpr uint64_t kBacklog = 50;
-
-// One thread that runs the service calls in order. Its queue outlives the panel when a call
-// hangs on a stuck node at rviz's exit: the thread is then left to finish on its own.
-class CallWorker {
- public:
-  CallWorker() : state_(std::make_shared<State>()) {
-    std::thread([state = state_] { run(state); }).detach();
-  }
-  ~CallWorker() {
-    std::unique_lock<std::mutex> lock(state_->mutex);
-    state_->stop = true;
-    state_->jobs.clear();
-    state_->changed.notify_all();
-    // A call in progress: wait a little for it (it must not touch the panel after this).
-    state_->changed.wait_for(lock, std::chrono::seconds(2), [&] { return state_->finished; });
-  }
-  void post(std::function<void()> job) {
-    std::lock_guard<std::mutex> lock(state_->mutex);
-    state_->jobs.push_back(std::move(job));
-    state_->changed.notify_all();
-  }
-
- private:
-  struct State {
-    std::mutex mutex;
-    std::condition_variable changed;
-    std::deque<std::function<void()>> jobs;
-    bool stop = false;
-    bool finished = false;
-  };
-  static void run(const std::shared_ptr<State>& state) {
-    std::unique_lock<std::mutex> lock(state->mutex);
-    for (;;) {
-      state->changed.wait(lock, [&] { return state->stop || !state->jobs.empty(); });
-      if (state->stop) break;
-      auto job = std::move(state->jobs.front());
-      state->jobs.pop_front();
-      lock.unlock();
-      job();
-      lock.lock();
-    }
-    state->finished = true;
-    state->changed.notify_all();
-  }
-  std::shared_ptr<State> state_;
-};
+// s: a service call unanswered this long is reported in the result line.
+constexpr double kNoAnswerSeconds = 3.0;
 
 // Where answers are delivered: the panel while it lives (cleared under the lock before the panel
 // goes, so no answer is posted to a dead panel; Qt drops the posted calls of a deleted object).
@@ -179,7 +133,7 @@ LegPanel::LegPanel(QWidget* parent) : rviz::Panel(parent) {
 
   mailbox_ = std::make_shared<Mailbox>();
   mailbox_->target = this;
-  worker_ = std::make_shared<CallWorker>();
+  calls_ = std::make_unique<panel::CallLanes>();
 
   connect(namespace_edit_, &QLineEdit::editingFinished, this, &LegPanel::applyNamespace);
   connect(send_, &QPushButton::clicked, this, &LegPanel::execute);
@@ -200,7 +154,7 @@ LegPanel::~LegPanel() {
     std::lock_guard<std::mutex> lock(mailbox_->mutex);
     mailbox_->target = nullptr;
   }
-  worker_.reset();
+  calls_.reset();
 }
 
 void LegPanel::onInitialize() {
@@ -271,10 +225,11 @@ void LegPanel::connectLeg() {
   requestFill();
 }
 
-void LegPanel::post(std::function<std::function<void()>()> call) {
+void LegPanel::post(const std::string& service, std::function<std::function<void()>()> call) {
   auto box = mailbox_;
   const uint64_t generation = generation_;
-  worker_->post([this, box, call, generation] {
+  // One lane per generation (namespace): a call hung on this leg holds up no other leg's.
+  calls_->post(generation, service, [this, box, call, generation] {
     std::function<void()> done = call();
     // Runs on the GUI thread, only while the panel lives (Mailbox).
     box->deliver([this, generation, done] {
@@ -295,7 +250,7 @@ void LegPanel::requestFill() {
   const std::string service = resolved("leg/replies");
   GetReplies srv;
   srv.request.since = started_ ? sequencer_.next() - 1 : std::numeric_limits<uint64_t>::max();
-  post([this, service, srv]() mutable -> std::function<void()> {
+  post(service, [this, service, srv]() mutable -> std::function<void()> {
     const bool ok = ros::service::call(service, srv);
     return [this, ok, service, response = srv.response] {
       fill_pending_ = false;
@@ -373,7 +328,7 @@ void LegPanel::execute() {
   const std::string service = resolved("leg/execute");
   Execute srv;
   srv.request.text = sent_text_;
-  post([this, service, srv]() mutable -> std::function<void()> {
+  post(service, [this, service, srv]() mutable -> std::function<void()> {
     const bool ok = ros::service::call(service, srv);
     return [this, ok, service, response = srv.response] {
       if (!ok) {
@@ -426,7 +381,7 @@ void LegPanel::trigger(const std::string& name) {
   if (!nh_) return;
   const std::string service = resolved(name);
   showResult(QString("calling %1...").arg(QString::fromStdString(service)), true);
-  post([this, service]() -> std::function<void()> {
+  post(service, [this, service]() -> std::function<void()> {
     std_srvs::Trigger srv;
     const bool ok = ros::service::call(service, srv);
     return [this, ok, service, response = srv.response] {
@@ -469,6 +424,15 @@ void LegPanel::tick() {
                          .arg(static_cast<int>(silent))
                          .arg(QString::fromStdString(namespace_)));
     status_->setStyleSheet("color: #d00000;");
+  }
+  // roscpp's service calls have no timeout: say so when one has waited long (a node that is alive
+  // but hung); its answer, if it comes, replaces this.
+  if (const auto call = calls_->running(); call && call->seconds > kNoAnswerSeconds) {
+    showResult(QString("no answer from %1 for %2 s: is leg_node in namespace '%3' hung?")
+                   .arg(QString::fromStdString(call->label))
+                   .arg(static_cast<int>(call->seconds))
+                   .arg(QString::fromStdString(namespace_)),
+               false);
   }
   logGeometry();
 }

@@ -5,8 +5,9 @@
 // leg status; terminate, cancel, stop and an emergency-stop toggle.
 //
 // Threads: the subscriptions run on rviz's GUI thread (the global callback queue, which rviz
-// serves there); every service call runs on one worker thread, and its answer comes back to the
-// GUI thread as a queued Qt call, so a slow or dead leg_node never freezes rviz.
+// serves there); every service call runs off it, in order, on the lane (thread) of the current
+// namespace (CallLanes: a call hung on one leg holds up no other), and its answer comes back to the
+// GUI thread as a queued Qt call, so a slow, hung or dead leg_node never freezes rviz.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include <ros/ros.h>
 #include <rviz/panel.h>
 
+#include "call_lanes.h"
 #include "reply_sequencer.h"
 #include "yamabico_leg/LegStatus.h"
 #include "yamabico_leg/Reply.h"
@@ -30,7 +32,6 @@ class QTimer;
 
 namespace yamabico_leg {
 
-class CallWorker;
 struct Mailbox;
 
 class LegPanel : public rviz::Panel {
@@ -64,8 +65,9 @@ class LegPanel : public rviz::Panel {
   void trigger(const std::string& service);
   // Marks the offending text of a rejected leg/execute (panel::locateError).
   void markError(const std::string& message);
-  // Runs `call` on the worker; `done` then runs on the GUI thread unless the namespace changed.
-  void post(std::function<std::function<void()>()> call);
+  // Runs `call` (of `service`) off the GUI thread, on the lane of this namespace (CallLanes); the
+  // `done` it returns then runs on the GUI thread unless the namespace changed.
+  void post(const std::string& service, std::function<std::function<void()>()> call);
   std::string resolved(const std::string& name) const;
   void logGeometry();
 
@@ -83,7 +85,7 @@ class LegPanel : public rviz::Panel {
   ros::Subscriber reply_sub_, status_sub_;
   ros::Publisher estop_pub_;
   std::shared_ptr<Mailbox> mailbox_;
-  std::shared_ptr<CallWorker> worker_;
+  std::unique_ptr<panel::CallLanes> calls_;
   uint64_t generation_ = 0;
 
   ReplySequencer sequencer_;

@@ -8,21 +8,27 @@ box, types a sequence and clicks "Execute":
      must show the error mark's colour (the panel's kErrorMark) in the text box;
   2. a good one: ACCEPTED, STARTED and TERMINATED of one command on leg/reply, the mark gone, and
      the panel's reply list changed in the screenshot;
+  2b. leg_node stopped (SIGSTOP: alive but hung, so the service call hangs): Execute shows "no
+     answer ... for 3 s" in red after 3 s; after SIGCONT the call is answered (the message
+     replaced) and the command runs;
   3. leg_node killed (rosnode kill): Execute shows a message in red in the panel (rviz is not
      blocked by the call).
 Screenshots (PNG) go into ~output_dir: panel_0_start.png, panel_1_error.png, panel_2_replies.png,
-panel_3_dead_node.png; rviz's output in rviz.log.
+panel_2b_hung_node.png, panel_2c_answered.png, panel_3_dead_node.png; rviz's output in rviz.log.
 """
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import unittest
+import xmlrpc.client
 
+import rosgraph
 import rospy
 import rostest
 from yamabico_leg.msg import Reply
@@ -124,6 +130,13 @@ class LegPanelTest(unittest.TestCase):
         time.sleep(0.5)
         self.click(self.geometry["send"])
 
+    def node_pid(self, name):
+        """The pid of the ROS node `name`, as the node itself tells it (its XML-RPC getPid)."""
+        uri = rosgraph.Master("/leg_panel_test").lookupNode(name)
+        code, message, pid = xmlrpc.client.ServerProxy(uri).getPid("/leg_panel_test")
+        self.assertEqual(code, 1, message)
+        return pid
+
     def result_rect(self, shot):
         """The result line, where the panel lays it out now (the text box may have grown)."""
         geometry = self.geometry_from_log() or self.geometry
@@ -224,6 +237,39 @@ class LegPanelTest(unittest.TestCase):
                              "the error mark stayed after the text was edited")
             self.assertIsNone(rviz.poll(), "rviz exited")
 
+            # 2b. A hung leg_node (SIGSTOP: alive, its sockets open, no answer; roscpp's calls
+            # have no timeout): after kNoAnswerSeconds the result line says so in red; once the
+            # node goes on (SIGCONT) the call is answered and the command runs.
+            pid = self.node_pid("/leg_node")
+            with self.lock:
+                before = len(self.replies)
+            os.kill(pid, signal.SIGSTOP)
+            try:
+                self.click(self.geometry["send"])
+                time.sleep(5.0)
+                shot_hung = Screenshot(display, os.path.join(out, "panel_2b_hung_node.png"))
+            finally:
+                os.kill(pid, signal.SIGCONT)
+            result = self.result_rect(shot_replies)
+            hung_red = shot_hung.count(result, (208, 0, 0), tolerance=40)
+            print("%s: %d red pixels in the result line (leg_node stopped 5 s)" %
+                  (shot_hung.path, hung_red))
+            self.assertEqual(shot_replies.count(result, (208, 0, 0), tolerance=40), 0,
+                             "the result line was red already")
+            self.assertGreater(hung_red, 20, "no message about the node not answering (%s)" %
+                               shot_hung.path)
+            kinds = self.wait_for(finished, 60, "the command sent to the stopped node, once it "
+                                  "went on")
+            print("node side: replies of the command sent while stopped: %s" % kinds)
+            time.sleep(2.0)
+            shot_answered = Screenshot(display, os.path.join(out, "panel_2c_answered.png"))
+            answered_red = shot_answered.count(self.result_rect(shot_answered), (208, 0, 0),
+                                               tolerance=40)
+            print("%s: %d red pixels in the result line (answered)" %
+                  (shot_answered.path, answered_red))
+            self.assertEqual(answered_red, 0, "the answer did not replace the message (%s)" %
+                             shot_answered.path)
+
             # 3. A dead leg_node: Execute gives a clear message in the panel, rviz keeps going.
             subprocess.check_call(["rosnode", "kill", "/leg_node"], stdout=subprocess.DEVNULL)
             time.sleep(1.0)
@@ -234,7 +280,7 @@ class LegPanelTest(unittest.TestCase):
             dead_red = shot_dead.count(result, (208, 0, 0), tolerance=40)
             print("%s: %d red pixels in the result line (leg_node killed)" %
                   (shot_dead.path, dead_red))
-            self.assertEqual(shot_replies.count(result, (208, 0, 0), tolerance=40), 0,
+            self.assertEqual(shot_answered.count(result, (208, 0, 0), tolerance=40), 0,
                              "the result line was red already")
             self.assertGreater(dead_red, 20, "no message about the dead node (%s)" %
                                shot_dead.path)
