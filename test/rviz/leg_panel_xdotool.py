@@ -37,6 +37,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..
 from rviz_screenshot import CONVERT, read_ppm, start_xvfb  # noqa: E402
 
 MARK = (255, 80, 80)  # src/rviz/leg_panel.cpp, kErrorMark
+RED = (208, 0, 0)  # src/rviz/leg_panel.cpp, showResult's colour of an error (#d00000)
 BAD = "gostraight in 0.3 until DDO = 5 cm"  # README "Errors": 1:33, 'cm'
 GOOD = "gostraight in 0.3 until SSO = 0.2 and stop"
 RECT = r"(-?\d+,-?\d+,\d+,\d+)"
@@ -137,11 +138,14 @@ class LegPanelTest(unittest.TestCase):
         self.assertEqual(code, 1, message)
         return pid
 
-    def result_rect(self, shot):
-        """The result line, where the panel lays it out now (the text box may have grown)."""
+    def red_in_result(self, shot, when):
+        """The pixels of the panel's error red in its result line, where the panel lays it out
+        now (the text box may have grown)."""
         geometry = self.geometry_from_log() or self.geometry
         x, y, w, h = geometry["result"]
-        return x, y, w, max(h, 30)
+        red = shot.count((x, y, w, max(h, 30)), RED, tolerance=40)
+        print("%s: %d red pixels in the result line (%s)" % (shot.path, red, when))
+        return red
 
     def geometry_from_log(self):
         with open(self.rviz_log, errors="replace") as f:
@@ -206,9 +210,8 @@ class LegPanelTest(unittest.TestCase):
                   (shot_error.path, marked, MARK, command))
             self.assertGreater(marked, 30, "the offending text is not marked (%s)" %
                                shot_error.path)
-            result_red = shot_error.count(self.geometry["result"], (208, 0, 0), tolerance=40)
-            print("%s: %d red pixels in the result line" % (shot_error.path, result_red))
-            self.assertGreater(result_red, 20, "no error message shown (%s)" % shot_error.path)
+            self.assertGreater(self.red_in_result(shot_error, "rejected"), 20,
+                               "no error message shown (%s)" % shot_error.path)
 
             # 2. A good text: accepted, started, terminated; the replies listed by the panel.
             with self.lock:
@@ -250,25 +253,17 @@ class LegPanelTest(unittest.TestCase):
                 shot_hung = Screenshot(display, os.path.join(out, "panel_2b_hung_node.png"))
             finally:
                 os.kill(pid, signal.SIGCONT)
-            result = self.result_rect(shot_replies)
-            hung_red = shot_hung.count(result, (208, 0, 0), tolerance=40)
-            print("%s: %d red pixels in the result line (leg_node stopped 5 s)" %
-                  (shot_hung.path, hung_red))
-            self.assertEqual(shot_replies.count(result, (208, 0, 0), tolerance=40), 0,
+            self.assertEqual(self.red_in_result(shot_replies, "before"), 0,
                              "the result line was red already")
-            self.assertGreater(hung_red, 20, "no message about the node not answering (%s)" %
-                               shot_hung.path)
+            self.assertGreater(self.red_in_result(shot_hung, "leg_node stopped 5 s"), 20,
+                               "no message about the node not answering (%s)" % shot_hung.path)
             kinds = self.wait_for(finished, 60, "the command sent to the stopped node, once it "
                                   "went on")
             print("node side: replies of the command sent while stopped: %s" % kinds)
             time.sleep(2.0)
             shot_answered = Screenshot(display, os.path.join(out, "panel_2c_answered.png"))
-            answered_red = shot_answered.count(self.result_rect(shot_answered), (208, 0, 0),
-                                               tolerance=40)
-            print("%s: %d red pixels in the result line (answered)" %
-                  (shot_answered.path, answered_red))
-            self.assertEqual(answered_red, 0, "the answer did not replace the message (%s)" %
-                             shot_answered.path)
+            self.assertEqual(self.red_in_result(shot_answered, "answered"), 0,
+                             "the answer did not replace the message (%s)" % shot_answered.path)
 
             # 3. A dead leg_node: Execute gives a clear message in the panel, rviz keeps going.
             subprocess.check_call(["rosnode", "kill", "/leg_node"], stdout=subprocess.DEVNULL)
@@ -276,14 +271,8 @@ class LegPanelTest(unittest.TestCase):
             self.click(self.geometry["send"])
             time.sleep(3.0)
             shot_dead = Screenshot(display, os.path.join(out, "panel_3_dead_node.png"))
-            result = self.result_rect(shot_replies)
-            dead_red = shot_dead.count(result, (208, 0, 0), tolerance=40)
-            print("%s: %d red pixels in the result line (leg_node killed)" %
-                  (shot_dead.path, dead_red))
-            self.assertEqual(shot_answered.count(result, (208, 0, 0), tolerance=40), 0,
-                             "the result line was red already")
-            self.assertGreater(dead_red, 20, "no message about the dead node (%s)" %
-                               shot_dead.path)
+            self.assertGreater(self.red_in_result(shot_dead, "leg_node killed"), 20,
+                               "no message about the dead node (%s)" % shot_dead.path)
             self.assertIsNone(rviz.poll(), "rviz exited")
         finally:
             rviz.terminate()

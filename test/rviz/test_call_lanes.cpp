@@ -37,6 +37,15 @@ struct HungCall {
   }
 };
 
+// True once the current lane runs nothing (the lane's thread clears it right after a job returns).
+bool noneRunningSoon(const CallLanes& lanes) {
+  const auto deadline = std::chrono::steady_clock::now() + kNever;
+  while (lanes.running().has_value() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return !lanes.running().has_value();
+}
+
 TEST(CallLanes, JobsOfALaneRunInTheOrderPosted) {
   CallLanes lanes;
   std::mutex mutex;
@@ -66,6 +75,8 @@ TEST(CallLanes, ANewLaneIsNotHeldUpByACallHungOnTheOldOne) {
     lanes.post(2, "/robot2/leg/execute", [&] { ran.set_value(); });
     EXPECT_EQ(ran.get_future().wait_for(kNever), std::future_status::ready)
         << "the call to the new lane waited for the hung one";
+    // What runs is the current lane's: the hung call of the retired lane is not reported.
+    EXPECT_TRUE(noneRunningSoon(lanes));
     hung.release.set_value();
   }
   EXPECT_EQ(hung.left.get_future().wait_for(kNever), std::future_status::ready);
@@ -102,28 +113,7 @@ TEST(CallLanes, RunningTellsTheLabelOfTheCurrentLanesCallAndItsAge) {
   hung.release.set_value();
   ASSERT_EQ(hung.left.get_future().wait_for(kNever), std::future_status::ready);
   // "running" ends right after the job returns, under the lane's lock.
-  const auto deadline = std::chrono::steady_clock::now() + kNever;
-  while (lanes.running().has_value() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  EXPECT_FALSE(lanes.running().has_value());
-}
-
-TEST(CallLanes, AHungCallOfARetiredLaneIsNotReportedAsTheCurrentOnes) {
-  HungCall hung;
-  CallLanes lanes;
-  lanes.post(1, "/robot1/leg/execute", hung.job());
-  ASSERT_EQ(hung.entered.get_future().wait_for(kNever), std::future_status::ready);
-  std::promise<void> ran;
-  lanes.post(2, "/robot2/leg/replies", [&] { ran.set_value(); });
-  ASSERT_EQ(ran.get_future().wait_for(kNever), std::future_status::ready);
-  const auto deadline = std::chrono::steady_clock::now() + kNever;
-  while (lanes.running().has_value() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  EXPECT_FALSE(lanes.running().has_value());
-  hung.release.set_value();
-  ASSERT_EQ(hung.left.get_future().wait_for(kNever), std::future_status::ready);
+  EXPECT_TRUE(noneRunningSoon(lanes));
 }
 
 // rviz's exit with a call hung: the destructor gives up after kExitWait instead of hanging rviz.
