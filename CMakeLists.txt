@@ -121,6 +121,7 @@ add_library(yamabico_leg_ros
   src/ros/master_watch.cpp
   src/ros/ros_parameters.cpp
   src/ros/size_checks.cpp
+  src/ros/heap_trim.cpp
   src/ros/sequence_action_server.cpp
 )
 target_include_directories(yamabico_leg_ros PUBLIC ${YAMABICO_ROS_INCLUDES})

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "heap_trim.h"
+
 namespace yamabico_leg {
 
 LegPublishers::LegPublishers(ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
@@ -26,6 +28,7 @@ void LegPublishers::publish(TickOutput& output) {
   }
   if (output.path_time) path_visualizer_.publish(origin_.stamp(*output.path_time));
   if (output.diagnostics) diagnostics_.publish(*output.diagnostics);
+  HeapTrim::process().trimIfDue();
 }
 
 }  // namespace yamabico_leg

@@ -1,6 +1,7 @@
 // The size checks of doc/contract.md 8 "Sizes" on what a client sends (a text over 64 KiB, a tag
 // over 256 bytes), made on the receiving (spinner) thread before anything is copied to the
 // control thread. One place for leg/command, leg/command_text, leg/execute and leg/sequence.
+// An oversized input is also noted for HeapTrim (the heap's free pages go back after the flood).
 //
 // Free functions, any thread.
 #pragma once

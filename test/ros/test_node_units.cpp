@@ -14,6 +14,7 @@
 
 #include "control_loop.h"
 #include "handoff_queue.h"
+#include "heap_trim.h"
 #include "loop_clock.h"
 #include "message_conversions.h"
 #include "path_visualizer.h"
@@ -22,6 +23,20 @@
 
 namespace yamabico_leg {
 namespace {
+
+// HeapTrim (heap_trim.h): due once, kQuietSeconds (1 s) after the last oversized input.
+TEST(HeapTrim, DueOnceAQuietSecondAfterTheLastOversizedInput) {
+  HeapTrim trim;
+  EXPECT_FALSE(trim.takeDue(100.0)) << "nothing noted";
+  trim.noteOversized(10.0);
+  trim.noteOversized(10.5);          // the flood goes on: the second counts
+  EXPECT_FALSE(trim.takeDue(11.2));  // 0.7 s after the last
+  EXPECT_TRUE(trim.takeDue(11.5));   // 1.0 s after it
+  EXPECT_FALSE(trim.takeDue(11.6)) << "taken once";
+  EXPECT_FALSE(trim.takeDue(50.0));
+  trim.noteOversized(60.0);
+  EXPECT_TRUE(trim.takeDue(61.25));
+}
 
 TEST(LoopClock, ModeFromUseSimTimeAndDriveClock) {
   EXPECT_EQ(clockModeFor(false, false), ClockMode::kWall);

@@ -31,7 +31,10 @@ from node_harness import Harness, rss_kb, wait_until  # noqa: E402
 
 BURST = 1000
 BIG = 1 << 20  # bytes of a big tag / name
-RSS_MARGIN_KB = 20 * 1024
+# A second after the last oversized input leg_node gives the heap's free pages back (HeapTrim):
+# 0.8-1.8 MB above the base after it. Before, 3.9-20.7 MB stayed resident (glibc's mmap threshold
+# rises after the first 1 MB block freed; later ones come from the heap and their pages stay).
+RSS_MARGIN_KB = 4 * 1024
 RSS_WAIT = 15.0  # s
 MAX_SHOWN = 64
 MAX_DETAIL = 1024 + 33  # kMaxReplyDetailBytes and the longest cut marker (core/reply.h)
