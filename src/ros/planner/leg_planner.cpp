@@ -448,6 +448,14 @@ nav_msgs::Path LegPlanner::predictedPath(const std::string& text, const planner:
   return path;
 }
 
+void LegPlanner::endUnsent(GoalHandle& handle, const std::string& why) {
+  if (why == "interrupted") {
+    handle.setCanceled(move_base_msgs::MoveBaseResult(), "preempted before it started");
+  } else {
+    abortGoal(handle, why + "; nothing was sent");
+  }
+}
+
 void LegPlanner::runGoal(GoalHandle handle) {
   const std::string id = handle.getGoalID().id;
   const geometry_msgs::PoseStamped target = handle.getGoal()->target_pose;
@@ -464,11 +472,7 @@ void LegPlanner::runGoal(GoalHandle handle) {
   }
   LegStatus start_status;
   if (!waitForRest(id, &start_status, &error)) {
-    if (error == "interrupted") {
-      handle.setCanceled(move_base_msgs::MoveBaseResult(), "preempted before it started");
-    } else {
-      abortGoal(handle, error + "; nothing was sent");
-    }
+    endUnsent(handle, error);
     return;
   }
   // The leg's parameters of now (dynamic_reconfigure may have changed them).
@@ -499,13 +503,8 @@ void LegPlanner::runGoal(GoalHandle handle) {
     handle.setSucceeded(move_base_msgs::MoveBaseResult(), "already at the goal");
     return;
   }
-  // Interrupted here (a newer goal, a cancel): nothing was sent.
   if (!waitForServer(id, &error)) {
-    if (error == "interrupted") {
-      handle.setCanceled(move_base_msgs::MoveBaseResult(), "preempted before it started");
-    } else {
-      abortGoal(handle, error + "; nothing was sent");
-    }
+    endUnsent(handle, error);
     return;
   }
   ExecuteSequenceGoal sequence_goal;
