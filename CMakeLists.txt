@@ -60,6 +60,7 @@ add_library(yamabico_leg_core
   src/core/run_to_rest.cpp
   src/core/number_text.cpp
   src/core/engine/condition_model.cpp
+  src/core/engine/coordinate_base.cpp
   src/core/engine/control_commands.cpp
   src/core/engine/engine_units.cpp
   src/core/engine/interval_signals.cpp
@@ -405,6 +406,7 @@ if(CATKIN_ENABLE_TESTING)
   set(YAMABICO_ENGINE_TESTS
     test_condition_model
     test_control_commands
+    test_coordinate_base
     test_interval_signals
     test_motion
     test_period_planner

@@ -40,9 +40,15 @@ bool movesWorld(const ControlCommand& command) {
 }
 
 PathSample measuredSample(const EngineUnits& u) {
-  return PathSample{u.measured.time,       u.measured.pose.x, u.measured.pose.y,
-                    u.measured.pose.theta, u.measured.vr,     u.measured.vl,
-                    u.status.command_id,   !u.status.cns,     false};
+  return PathSample{u.measured.time,
+                    u.measured.pose.x,
+                    u.measured.pose.y,
+                    u.base.dd(u.measured.pose.theta),
+                    u.measured.vr,
+                    u.measured.vl,
+                    u.status.command_id,
+                    !u.status.cns,
+                    false};
 }
 
 }  // namespace
@@ -325,6 +331,7 @@ void LegEngine::tick(double time) {
     const WheelReading last = u.odometry.lastReading();
     const PathState wheels = u.odometry.integrate(u.measured.pose, reading, u.written);
     u.measured.pose = u.odometry_step.advance(u.measured.pose, wheels, last, reading);
+    ControlCommands::rebase(u);
   }
   u.measured.time = time;
   u.measured.vr = g.rightSurface(reading.right_velocity);

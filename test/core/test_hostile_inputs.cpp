@@ -7,6 +7,7 @@
 // synchronized transients, 100 Hz.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -28,10 +29,9 @@ class HostileInputTest : public EngineTestFixture,
     build();
   }
 
-  // How exactly a value holds: the contract's 1e-9; at a year SS = 1.6e7 m is rounded to a
-  // spacing of doubles (1.9e-9 m) at every tick's sum, by up to half of it each: 1e-7 over the
-  // hundred ticks of these runs (doc/semantics.md "Value ranges").
-  double exact() const { return start_.ss == 0.0 ? 1e-9 : 1e-7; }
+  // How exactly a value holds: the contract's 1e-9, at a year too (SS and DD are held as a base
+  // and an offset, doc/architecture.md "Coordinates at a long life").
+  double exact() const { return 1e-9; }
   // SS since tick 0.
   double travelled() const { return engine_->status().ss - start_.ss; }
 
@@ -135,12 +135,25 @@ TEST_P(HostileInputTest, AndStopWithTheTargetBehindTheMotionIsAnError) {
   EXPECT_NEAR(done->status.sso, -0.1, exact());
 }
 
+// The first positive turn phi of a left turn from heading theta0 (radius 1) at which XXO =
+// sin(theta0 + phi) - sin(theta0) reaches `xxo`: the circle's geometry, by hand.
+double firstTurnReaching(double theta0, double xxo) {
+  const double target = std::sin(theta0) + xxo;
+  double best = HUGE_VAL;
+  for (double at : {std::asin(target), M_PI - std::asin(target)}) {
+    double phi = std::fmod(at - theta0, 2.0 * M_PI);
+    if (phi <= 0.0) phi += 2.0 * M_PI;
+    best = std::min(best, phi);
+  }
+  return best;
+}
+
 // Reproducer: `update (SS, 1e15)` then `turn with 1 in 0.3 until XXO = 0.5` never ended (absolute
 // SS in the arithmetic). A coordinate that large is out of range, or the offsets stay exact.
-// turn with 1 in 0.3 from the origin heading 0: XXO = sin(DD) * 1 reaches 0.5 at DD = pi / 6.
+// turn with 1 in 0.3 from heading theta0: XXO = sin(theta0 + DDO) - sin(theta0) reaches 0.5 at
+// DDO = pi / 6 from heading 0; from the year's heading (1e7 rad, 2.7075 rad modulo 2 pi) at
+// DDO = 4.7451 rad.
 TEST_P(HostileInputTest, HugeCoordinatesAreRejectedOrKeepOffsetsExact) {
-  // The expected angle is for a start heading 0.
-  if (start_.dd != 0.0) GTEST_SKIP() << "the geometry is derived for heading 0";
   for (const char* update : {"update (SS, 1e15)", "update (XX, 1e15)", "update (DD, 1e15)"}) {
     SCOPED_TRACE(update);
     build();
@@ -155,7 +168,8 @@ TEST_P(HostileInputTest, HugeCoordinatesAreRejectedOrKeepOffsetsExact) {
     const Reply* done = find(Kind::kTerminated, r.ids[0]);
     ASSERT_NE(done, nullptr);
     EXPECT_NEAR(done->status.xxo, 0.5, 1e-9);
-    EXPECT_NEAR(done->status.ddo, std::asin(0.5), 1e-3);
+    // Every update here is out of range: the turn starts at the start's heading.
+    EXPECT_NEAR(done->status.ddo, firstTurnReaching(start_.dd, 0.5), 1e-3);
   }
 }
 

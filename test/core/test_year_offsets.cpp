@@ -25,6 +25,10 @@ constexpr double kLimit = 120.0;
 // Below this centre and wheel speed an event's instant is ill-conditioned (a value reached at
 // rest: SS(T - d) = k - a d^2 / 2), and a value rounded by half an ulp of DD = 1e7 (9.3e-10 rad)
 // moves the instant by sqrt(2 * 9.3e-10 / a) = 6e-5 s: there the instant is compared to that.
+// The speeds at that instant are as ill-conditioned: they differ by the acceleration times the
+// instant's difference (`and_stop_signals.leg`: the last SSI signal lies on the `and stop`
+// landing, reached 7e-12 m before rest at the year's clock spacing, at 2.7e-6 m/s against
+// 2.9e-8 m/s fresh).
 constexpr double kRestSpeed = 1e-3;    // m/s
 constexpr double kRestInstant = 2e-4;  // s
 
@@ -58,6 +62,7 @@ class YearOffsetsTest : public EngineTestFixture {
     return idle;
   }
   void compareSequence(const std::filesystem::path& file);
+  void expectExactLanding(const std::string& text, double every, double target, bool heading);
 };
 
 // Relative values of a reply of the year's run, in the fresh run's terms.
@@ -103,7 +108,9 @@ void YearOffsetsTest::compareSequence(const std::filesystem::path& file) {
       const Relative b = relative(y, kYearStart);
       const bool at_rest = std::abs(f.status.vr) < kRestSpeed && std::abs(f.status.vl) < kRestSpeed;
       // Replies made before tick 0 (ACCEPTED, VALUE) carry no tick's instant.
-      if (f.time > 0.0) EXPECT_NEAR(a.t, b.t, at_rest ? kRestInstant : kRelative);
+      if (f.time > 0.0) {
+        EXPECT_NEAR(a.t, b.t, at_rest ? kRestInstant : kRelative);
+      }
       EXPECT_NEAR(a.ss, b.ss, kRelative);
       EXPECT_NEAR(a.dd, b.dd, kRelative);
       EXPECT_NEAR(a.x, b.x, kRelative);
@@ -112,8 +119,9 @@ void YearOffsetsTest::compareSequence(const std::filesystem::path& file) {
       EXPECT_NEAR(a.yyo, b.yyo, kRelative);
       EXPECT_NEAR(a.ddo, b.ddo, kRelative);
       EXPECT_NEAR(a.sso, b.sso, kRelative);
-      EXPECT_NEAR(a.vr, b.vr, kRelative);
-      EXPECT_NEAR(a.vl, b.vl, kRelative);
+      const double speed = at_rest ? params_.acceleration * kRestInstant : kRelative;
+      EXPECT_NEAR(a.vr, b.vr, speed);
+      EXPECT_NEAR(a.vl, b.vl, speed);
       if (f.kind == Reply::Kind::kSignal) {
         const double base = f.interval == Interval::kSSI ? kYearStart.ss : kYearStart.dd;
         EXPECT_NEAR(f.value, y.value - base, kRelative);
@@ -122,21 +130,14 @@ void YearOffsetsTest::compareSequence(const std::filesystem::path& file) {
   }
 }
 
-// Signals and `and stop` at their targets (and_stop_signals.leg) are left out: see below.
+// Every sequence, and_stop_signals.leg included: at DD = 1e7 rad the spacing of doubles
+// (1.9e-9 rad) exceeds the 1e-9 of an `and stop` landing and of a DDI threshold, so SS and DD are
+// held as a base and an offset (CoordinateBase): as absolute doubles the spin stopped 2-4e-9 rad
+// short of its target and the last DDI signal, exactly at the target, came after the command.
 TEST_F(YearOffsetsTest, PaperSequencesGiveTheFreshRunsRepliesAtAYear) {
   const std::vector<std::filesystem::path> files = sequences();
   ASSERT_GE(files.size(), 7u);
-  for (const std::filesystem::path& file : files) {
-    if (file.filename() != "and_stop_signals.leg") compareSequence(file);
-  }
-}
-
-// Known to fail: at DD = 1e7 rad the spacing of doubles (1.9e-9 rad) exceeds the 1e-9 of an
-// `and stop` landing and of a DDI threshold, so the spin stops 2-4e-9 rad short of its target
-// (the detail says so) and the last DDI signal, exactly at the target, comes after the command.
-// Holding DD (and SS) as a base plus a small offset is what would make it pass.
-TEST_F(YearOffsetsTest, DISABLED_AndStopOntoSignalThresholdsAtAYear) {
-  compareSequence(std::string(PACKAGE_SOURCE_DIR) + "/config/sequences/and_stop_signals.leg");
+  for (const std::filesystem::path& file : files) compareSequence(file);
 }
 
 // A transient keeps time with the clock at a year: the wheel speeds at every tick of a 2 s ramp
@@ -207,6 +208,48 @@ TEST_F(YearOffsetsTest, WrappingDdKeepsDdoContinuous) {
   EXPECT_NEAR(done.status.ddo, M_PI / 2.0, 1e-9);
   // The rest of the quarter turn from the wrapped heading.
   EXPECT_NEAR(done.status.dd, wrapped + (M_PI / 2.0 - ddo), 1e-9);
+}
+
+// Command 1 of `text` from rest: its TERMINATED offset (SSO or DDO, `heading`) and absolute
+// value (SS or DD, from 0) at `target` to 1e-9, every SIGNAL at the next multiple of `every`.
+void YearOffsetsTest::expectExactLanding(const std::string& text, double every, double target,
+                                         bool heading) {
+  SCOPED_TRACE(text);
+  ASSERT_TRUE(exec(text).success);
+  ASSERT_TRUE(runUntilIdle(200.0));
+  const LegVariables done = one(Kind::kTerminated, 1).status;
+  EXPECT_NEAR(heading ? done.ddo : done.sso, target, 1e-9);
+  EXPECT_NEAR(heading ? done.dd : done.ss, target, 1e-9);
+  const std::vector<Reply> signals = all(Kind::kSignal);
+  const double expected = std::floor(target / every + 1e-9);
+  ASSERT_GE(static_cast<double>(signals.size()), expected - 1.0);
+  ASSERT_LE(static_cast<double>(signals.size()), expected);
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    EXPECT_NEAR(signals[i].value, every * static_cast<double>(i + 1), 1e-9) << "signal " << i;
+  }
+}
+
+// The offsets are moved into the base once past CoordinateBase::kRebaseAt (64 m or rad), in the
+// middle of a motion here: 100 m at 1 m/s with a signal every 10 m, stopped on SSO = 100. The
+// landing and every threshold hold as exactly as in a short run (by hand: from SS = 0, a
+// threshold every 10 m; the last one on the landing may or may not be reached).
+TEST_F(YearOffsetsTest, OffsetsMovedIntoTheBaseMidMotionStayExact) {
+  expectExactLanding("set (SSI, 10); gostraight in 1 until SSO = 100 and stop", 10.0, 100.0, false);
+  // An absolute target past the base: SS = 130.25, 30.25 m on.
+  ASSERT_TRUE(exec("gostraight in 1 until SS = 130.25 and stop").success);
+  ASSERT_TRUE(runUntilIdle(400.0));
+  EXPECT_NEAR(one(Kind::kTerminated, 2).status.ss, 130.25, 1e-9);
+}
+
+// The same for DD: a spin of 80 rad (right wheel 0.36 m/s, tread 0.36 m: 2 rad/s), a signal every
+// radian, stopped on DDO = 80 rad; then an absolute DD target behind it.
+TEST_F(YearOffsetsTest, HeadingTurnsMovedIntoTheBaseMidSpinStayExact) {
+  expectExactLanding("set (DDI, 1); spin in 0.36 until DDO = 80 and stop", 1.0, 80.0, true);
+  ASSERT_TRUE(exec("reset (DDI); spin in -0.36 until DD = 70.5 and stop").success);
+  ASSERT_TRUE(runUntilIdle(400.0));
+  EXPECT_NEAR(one(Kind::kTerminated, 2).status.dd, 70.5, 1e-9);
+  // The pose's heading modulo 2 pi: 70.5 - 22 pi.
+  EXPECT_NEAR(std::remainder(status().dd, 2.0 * M_PI), 70.5 - 22.0 * M_PI, 1e-9);
 }
 
 }  // namespace

@@ -19,9 +19,10 @@ enum class Operation { kGoStraight, kTurn, kSpin };
 // range (tread <= 10 m), a command inside them has finite wheel targets: |rts|, |lts| <=
 // kMaxCommandSpeed * (1 + 5 m / kMinTurnRadius) < 1e9 m/s before the max_wheel_speed scaling.
 // kMaxCoordinate bounds positions, distances and angles (targets and `update` values): below 2^24
-// the spacing of doubles is at most 2^-29 = 1.9e-9, so a value, and an offset such as SSO = SS -
-// s0, rounds by at most 9.3e-10, inside the 1e-9 of the contract (doc/semantics.md "Value
-// ranges"). 2^24 m is 16777 km, a year at 0.53 m/s.
+// the spacing of doubles is at most 2^-29 = 1.9e-9, so an absolute value (a target, XX, and XXO =
+// XX - x0) rounds by at most 9.3e-10, inside the 1e-9 of the contract; SSO and DDO are offsets
+// from a base and keep it at any SS and DD (doc/semantics.md "Value ranges"). 2^24 m is 16777 km,
+// a year at 0.53 m/s.
 constexpr double kMaxCommandSpeed = 100.0;     // m/s, |speed| of a motion command or a speed target
 constexpr double kMinTurnRadius = 1e-6;        // m, |radius| of a turn
 constexpr double kMaxCoordinate = 16777216.0;  // 2^24 m or rad, |value| of a target or an update

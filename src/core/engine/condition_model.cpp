@@ -13,9 +13,11 @@ bool isAngular(Variable v) { return v == Variable::kDD || v == Variable::kDDO; }
 }  // namespace
 
 ConditionModel::ConditionModel(const WheelSpeedPiece& piece, const PathState& start,
-                               bool constant_speed, const LegParameters& parameters)
+                               bool constant_speed, const LegParameters& parameters,
+                               const CoordinateBase& base)
     : piece_(piece),
       start_(start),
+      base_(base),
       constant_speed_(constant_speed),
       tread_(parameters.geometry().tread),
       acceleration_(parameters.acceleration),
@@ -77,6 +79,13 @@ double ConditionModel::value(const TerminatingCondition& c, const Latch& latch, 
   }
 }
 
+double ConditionModel::target(const TerminatingCondition& c) const {
+  if (c.kind != TerminatingCondition::Kind::kVariable) return c.value;
+  if (c.variable == Variable::kSS) return base_.ssOffset(c.value);
+  if (c.variable == Variable::kDD) return base_.ddOffset(c.value);
+  return c.value;
+}
+
 std::optional<double> ConditionModel::locate(const ArmedCondition& armed, const Latch& latch,
                                              bool spin, double h) const {
   const TerminatingCondition& c = armed.condition;
@@ -100,7 +109,7 @@ std::optional<double> ConditionModel::locate(const ArmedCondition& armed, const 
       break;
   }
   if (const std::optional<Quadratic> q = quadratic(c, latch, spin)) {
-    return firstReach(*q, c.value, armed.side, h);
+    return firstReach(*q, target(c), armed.side, h);
   }
   // XX YY XXO YYO: a bracketed root of the integrated position.
   const bool is_x = c.variable == Variable::kXX || c.variable == Variable::kXXO;
@@ -139,7 +148,7 @@ std::optional<double> ConditionModel::locateBrake(const ArmedCondition& armed, c
   const Quadratic q = quadratic(armed.condition, latch, false).value_or(Quadratic{});
   const bool angular = isAngular(armed.condition.variable);
   auto g = [&](double t) {
-    const double remaining = armed.side * (armed.condition.value - q.at(t));
+    const double remaining = armed.side * (target(armed.condition) - q.at(t));
     const double braking =
         armed.side * brakingDisplacement(piece_.right.at(t), piece_.left.at(t), angular);
     return braking - remaining;  // >= 0: time to brake

@@ -30,26 +30,42 @@ double ControlCommands::get(EngineUnits& units, Variable variable) {
   return value;
 }
 
+namespace {
+
+// The offsets along coordinate `c` in the units (pose, latch, signal references, the journal's
+// records) move by `delta`: a coordinate shift.
+void shiftOffsets(EngineUnits& units, const Coordinate& c, double delta) {
+  units.measured.pose.*c.pose += delta;
+  units.motion.shiftLatch(c.reference, delta);
+  if (c.signal) units.signals.shift(*c.signal, delta);
+  for (PlanRecord& r : units.journal) {
+    r.pose.*c.pose += delta;
+    r.motion.shiftLatch(c.reference, delta);
+  }
+}
+
+}  // namespace
+
 void ControlCommands::update(EngineUnits& units, Variable variable, double value, bool reply) {
   const Coordinate* c = coordinateOf(variable);
   if (c == nullptr) return;  // validateControlCommand admits only XX YY DD SS
   const double delta = value - units.status.*c->status;
-  const Pose2 before = worldPoseOf(units.measured.pose);
-  // The value itself is written (not old + delta, which rounds).
-  units.measured.pose.*c->pose = value;
+  PathState& pose = units.measured.pose;
+  const Pose2 before = worldPoseOf(pose, units.base);
+  // The value itself is written (not old + delta, which rounds): SS and DD as a new base and
+  // the value's offset from it.
+  const double offset = variable == Variable::kSS   ? units.base.setSs(value)
+                        : variable == Variable::kDD ? units.base.setDd(value)
+                                                    : value;
+  shiftOffsets(units, *c, offset - pose.*c->pose);
+  pose.*c->pose = offset;
   // Set to a value the caller knows: its uncertainty is the caller's, taken as none.
   if (variable == Variable::kXX) units.odometry_step.setExact(0);
   if (variable == Variable::kYY) units.odometry_step.setExact(1);
   if (variable == Variable::kDD) units.odometry_step.setExact(2);
   // XX YY DD move the world frame's correction; SS moves no frame.
-  if (variable != Variable::kSS) units.world.moved(before, worldPoseOf(units.measured.pose));
+  if (variable != Variable::kSS) units.world.moved(before, worldPoseOf(pose, units.base));
   units.status.*c->status = value;
-  units.motion.shiftLatch(c->reference, delta);
-  if (c->signal) units.signals.shift(*c->signal, delta);
-  for (PlanRecord& r : units.journal) {
-    r.pose.*c->pose += delta;
-    r.motion.shiftLatch(c->reference, delta);
-  }
   units.log.shiftPending([&](Reply& planned) {
     planned.status.*c->status += delta;
     if (planned.kind == Reply::Kind::kSignal && c->signal && planned.interval == c->signal) {
@@ -61,9 +77,19 @@ void ControlCommands::update(EngineUnits& units, Variable variable, double value
   }
 }
 
+void ControlCommands::rebase(EngineUnits& units) {
+  const PathState& pose = units.measured.pose;
+  if (const double shift = units.base.rebaseSs(pose.s)) {
+    shiftOffsets(units, *coordinateOf(Variable::kSS), shift);
+  }
+  if (const double shift = units.base.rebaseDd(pose.theta)) {
+    shiftOffsets(units, *coordinateOf(Variable::kDD), shift);
+  }
+}
+
 void ControlCommands::followWorld(EngineUnits& units, const Pose2& world_from_odom) {
-  const Pose2 world =
-      composePose(world_from_odom, units.world.odomPose(worldPoseOf(units.measured.pose)));
+  const Pose2 world = composePose(
+      world_from_odom, units.world.odomPose(worldPoseOf(units.measured.pose, units.base)));
   update(units, Variable::kXX, world.x, false);
   update(units, Variable::kYY, world.y, false);
   update(units, Variable::kDD, world.theta, false);

@@ -15,8 +15,8 @@ LegVariables EngineUnits::statusAt(const PathState& pose, double vr, double vl) 
   LegVariables st;
   st.xx = pose.x;
   st.yy = pose.y;
-  st.dd = pose.theta;
-  st.ss = pose.s;
+  st.dd = base.dd(pose.theta);
+  st.ss = base.ss(pose.s);
   st.xxo = pose.x - latch.x0;
   st.yyo = pose.y - latch.y0;
   st.ddo = pose.theta - latch.d0;

@@ -8,8 +8,8 @@ namespace yamabico_leg {
 namespace core {
 namespace engine {
 std::string ExecutingMotion::start(QueuedCommand queued, const PathState& pose,
-                                   TransientProfiler* profiler, const LegParameters& parameters,
-                                   bool quiet) {
+                                   const CoordinateBase& base, TransientProfiler* profiler,
+                                   const LegParameters& parameters, bool quiet) {
   id_ = queued.id;
   command_ = std::move(queued.command);
   armed_.clear();
@@ -43,7 +43,7 @@ std::string ExecutingMotion::start(QueuedCommand queued, const PathState& pose,
            formatNumber(parameters.max_wheel_speed, NumberFormat::kShort) + " m/s";
   }
   profiler->setTargets(targets.right, targets.left);
-  const ConditionModel model(profiler->piece(), pose, profiler->constantSpeed(), parameters);
+  const ConditionModel model(profiler->piece(), pose, profiler->constantSpeed(), parameters, base);
   for (const TerminatingCondition& tc : command_.until) {
     ArmedCondition armed;
     armed.condition = tc;
@@ -51,8 +51,9 @@ std::string ExecutingMotion::start(QueuedCommand queued, const PathState& pose,
         tc.kind == TerminatingCondition::Kind::kSpeed) {
       // Armed on the side of the value at the start (doc/semantics.md, terminating conditions).
       const double v0 = model.value(tc, latch_, spin());
-      armed.side = v0 < tc.value ? +1 : -1;
-      if (std::abs(v0 - tc.value) <= kArmTolerance) armed.side = 0;  // satisfied at once
+      const double k = model.target(tc);
+      armed.side = v0 < k ? +1 : -1;
+      if (std::abs(v0 - k) <= kArmTolerance) armed.side = 0;  // satisfied at once
     }
     armed_.push_back(armed);
   }

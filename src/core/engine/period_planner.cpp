@@ -21,7 +21,12 @@ PeriodPlanner::PeriodPlanner(EngineUnits& units, double time, const PathState& p
 
 ConditionModel PeriodPlanner::model() const {
   return ConditionModel(units_.profiler.piece(), pose_, units_.profiler.constantSpeed(),
-                        units_.parameters);
+                        units_.parameters, units_.base);
+}
+
+double PeriodPlanner::signalledStatus(Interval interval) const {
+  const double offset = signalledValue(interval, pose_);
+  return interval == Interval::kSSI ? units_.base.ss(offset) : units_.base.dd(offset);
 }
 
 LegVariables PeriodPlanner::cursorStatus() const {
@@ -30,14 +35,14 @@ LegVariables PeriodPlanner::cursorStatus() const {
 
 void PeriodPlanner::start(QueuedCommand queued) {
   ExecutingMotion& motion = units_.motion;
-  const std::string note = motion.start(std::move(queued), pose_, &units_.profiler,
+  const std::string note = motion.start(std::move(queued), pose_, units_.base, &units_.profiler,
                                         units_.parameters, units_.log.quiet());
   motion.noteStart(time_);
   units_.safety.commandStarted();
   const PathSample sample{time_,
                           pose_.x,
                           pose_.y,
-                          pose_.theta,
+                          units_.base.dd(pose_.theta),
                           units_.profiler.right(),
                           units_.profiler.left(),
                           motion.id(),
@@ -59,13 +64,15 @@ std::optional<std::string> PeriodPlanner::absoluteStopBehind() const {
       (c.variable != Variable::kSS && c.variable != Variable::kDD)) {
     return std::nullopt;
   }
-  const double here = c.variable == Variable::kSS ? pose_.s : pose_.theta;
-  const double way = c.value - here;
+  const double way = model().target(c) - (c.variable == Variable::kSS ? pose_.s : pose_.theta);
   if (std::abs(way) <= kArmTolerance) return std::nullopt;  // reached at once
   const int direction = offsetDirection(motion.command(), c.variable);
   if (direction == (way > 0.0 ? 1 : -1)) return std::nullopt;
   return "and stop: until " + c.describe() + ": the target is behind the motion (" +
-         variableName(c.variable) + " is " + formatNumber(here, NumberFormat::kShort) +
+         variableName(c.variable) + " is " +
+         formatNumber(
+             c.variable == Variable::kSS ? units_.base.ss(pose_.s) : units_.base.dd(pose_.theta),
+             NumberFormat::kShort) +
          (direction == 0 ? " and the command does not move it)"
                          : std::string(" and goes ") + (direction > 0 ? "up)" : "down)"));
 }
@@ -109,8 +116,9 @@ std::string PeriodPlanner::conditionDetail(const ArmedCondition& armed) const {
 std::optional<double> PeriodPlanner::stopMiss() const {
   const ExecutingMotion& motion = units_.motion;
   const ArmedCondition& armed = motion.stopCondition();
+  const ConditionModel here = model();
   const double miss =
-      model().value(armed.condition, motion.latch(), motion.spin()) - armed.condition.value;
+      here.value(armed.condition, motion.latch(), motion.spin()) - here.target(armed.condition);
   if (std::abs(miss) <= kArmTolerance) return std::nullopt;
   return armed.side * miss > 0 ? std::abs(miss) : -std::abs(miss);
 }
@@ -191,8 +199,8 @@ void PeriodPlanner::coalesceSignals() {
     const double threshold = signal.reference + std::copysign(count * signal.interval, moved);
     signals.passed(interval, IntervalSignals::Crossing{0.0, threshold}, time_);
     const ExecutingMotion& motion = units_.motion;
-    Reply reply = makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
-                                  motion.tag(), time_, cursorStatus());
+    Reply reply = makeSignalReply(interval, signalledStatus(interval), motion.id(), motion.tag(),
+                                  time_, cursorStatus());
     reply.detail = "coalesced " + formatNumber(count) + " signals";
     units_.log.plan(std::move(reply));
   }
@@ -270,7 +278,7 @@ void PeriodPlanner::planFor(double end) {
       if (!c || !here(c->time)) return;
       --signal_budget_;
       signals.passed(interval, *c, time_);
-      units_.log.plan(makeSignalReply(interval, signalledValue(interval, pose_), motion.id(),
+      units_.log.plan(makeSignalReply(interval, signalledStatus(interval), motion.id(),
                                       motion.tag(), time_, cursorStatus()));
     };
     if (coalescing) coalesceSignals();

@@ -42,7 +42,7 @@ class ConditionModelTest : public ::testing::Test {
 
 TEST_F(ConditionModelTest, ArcLengthAndHeadingQuadratics) {
   // vr = 0.2 + 0.4 t, vl = 0.2 + 0.2 t: SS = 0.5 + 0.2 t + 0.15 t^2, DD = 0.3 + 0.1/0.36 t^2.
-  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_);
+  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_, CoordinateBase{});
   const Quadratic ss = m.arcLength();
   EXPECT_NEAR(ss.a, 0.15, kTight);
   EXPECT_NEAR(ss.b, 0.2, kTight);
@@ -54,7 +54,7 @@ TEST_F(ConditionModelTest, ArcLengthAndHeadingQuadratics) {
 }
 
 TEST_F(ConditionModelTest, OffsetsSubtractTheLatch) {
-  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_);
+  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_, CoordinateBase{});
   const Latch latch{0.25, 0.5, 0.1, 0.2};
   const std::optional<Quadratic> sso = m.quadratic(variable(Variable::kSSO, 0), latch, false);
   ASSERT_TRUE(sso);
@@ -70,7 +70,7 @@ TEST_F(ConditionModelTest, OffsetsSubtractTheLatch) {
 }
 
 TEST_F(ConditionModelTest, SpeedIsTheRightWheelsForSpin) {
-  const ConditionModel m(piece(0.2, 0.4, 0.1, -0.2), start_, false, params_);
+  const ConditionModel m(piece(0.2, 0.4, 0.1, -0.2), start_, false, params_, CoordinateBase{});
   TerminatingCondition speed;
   speed.kind = TerminatingCondition::Kind::kSpeed;
   speed.value = 0.6;
@@ -88,7 +88,7 @@ TEST_F(ConditionModelTest, SpeedIsTheRightWheelsForSpin) {
 
 TEST_F(ConditionModelTest, LocatesSSReachedFromBelow) {
   // 0.5 + 0.2 t + 0.15 t^2 = 1: t = (-0.2 + sqrt(0.04 + 0.3)) / 0.3.
-  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_);
+  const ConditionModel m(piece(0.2, 0.4, 0.2, 0.2), start_, false, params_, CoordinateBase{});
   const std::optional<double> t = m.locate(armed(variable(Variable::kSS, 1.0), +1), {}, false, 2);
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, (-0.2 + std::sqrt(0.34)) / 0.3, 1e-12);
@@ -104,7 +104,7 @@ TEST_F(ConditionModelTest, LocatesSSReachedFromBelow) {
 TEST_F(ConditionModelTest, LocatesXXOnAStraightPiece) {
   // Heading 0, both wheels at 0.5 m/s from x = 1: XX = 2 at t = 2.
   const PathState start{1.0, 0.0, 0.0, 0.0};
-  const ConditionModel m(piece(0.5, 0.0, 0.5, 0.0), start, true, params_);
+  const ConditionModel m(piece(0.5, 0.0, 0.5, 0.0), start, true, params_, CoordinateBase{});
   const std::optional<double> t = m.locate(armed(variable(Variable::kXX, 2.0), +1), {}, false, 3);
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, 2.0, 1e-9);
@@ -117,13 +117,15 @@ TEST_F(ConditionModelTest, StraightAndConstantSpeed) {
   TerminatingCondition cns;
   cns.kind = TerminatingCondition::Kind::kConstantSpeed;
   // VR - VL = 0.2 - 0.2 t: straight at t = 1 (aimed half the 1e-9 band early).
-  const ConditionModel converging(piece(0.3, -0.1, 0.1, 0.1), start_, false, params_);
+  const ConditionModel converging(piece(0.3, -0.1, 0.1, 0.1), start_, false, params_,
+                                  CoordinateBase{});
   const std::optional<double> t = converging.locate(armed(str, +1), {}, false, 2.0);
   ASSERT_TRUE(t);
   EXPECT_NEAR(*t, 1.0 - 0.5e-9 / 0.2, 1e-15);
   EXPECT_FALSE(converging.locate(armed(str, +1), {}, false, 0.5));
   EXPECT_FALSE(converging.locate(armed(cns, +1), {}, false, 2.0));  // in a transient
-  const ConditionModel diverging(piece(0.3, 0.1, 0.1, 0.1), start_, true, params_);
+  const ConditionModel diverging(piece(0.3, 0.1, 0.1, 0.1), start_, true, params_,
+                                 CoordinateBase{});
   EXPECT_FALSE(diverging.locate(armed(str, +1), {}, false, 100.0));
   EXPECT_EQ(diverging.locate(armed(cns, +1), {}, false, 2.0), 0.0);
 }
@@ -131,12 +133,12 @@ TEST_F(ConditionModelTest, StraightAndConstantSpeed) {
 TEST_F(ConditionModelTest, BrakingDisplacementBothModes) {
   // Synchronized from (0.4, 0.2) at 0.5: T = 0.8 s, right 0.16 m, left 0.08 m: SS 0.12, DD
   // 0.08 / 0.36. Independent: right 0.16, left 0.04: SS 0.10.
-  const ConditionModel sync(piece(0, 0, 0, 0), start_, true, params_);
+  const ConditionModel sync(piece(0, 0, 0, 0), start_, true, params_, CoordinateBase{});
   EXPECT_NEAR(sync.brakingDisplacement(0.4, 0.2, false), 0.12, kTight);
   EXPECT_NEAR(sync.brakingDisplacement(0.4, 0.2, true), 0.08 / 0.36, kTight);
   LegParameters independent = params_;
   independent.transient = TransientMode::kIndependent;
-  const ConditionModel ind(piece(0, 0, 0, 0), start_, true, independent);
+  const ConditionModel ind(piece(0, 0, 0, 0), start_, true, independent, CoordinateBase{});
   EXPECT_NEAR(ind.brakingDisplacement(0.4, 0.2, false), 0.10, kTight);
   EXPECT_NEAR(ind.brakingDisplacement(-0.4, -0.4, false), -0.16, kTight);
 }
@@ -145,7 +147,7 @@ TEST_F(ConditionModelTest, BrakeInstantLeavesExactlyTheBrakingDistance) {
   // 0.4 m/s from SSO = 0 towards 1: braking takes 0.4^2 / (2 * 0.5) = 0.16 m, so the brake starts
   // when 1 - 0.4 t = 0.16, t = 2.1 s.
   const PathState start{0.0, 0.0, 0.0, 0.0};
-  const ConditionModel m(piece(0.4, 0.0, 0.4, 0.0), start, true, params_);
+  const ConditionModel m(piece(0.4, 0.0, 0.4, 0.0), start, true, params_, CoordinateBase{});
   const ArmedCondition stop = armed(variable(Variable::kSSO, 1.0), +1);
   const std::optional<double> t = m.locateBrake(stop, Latch{}, 5.0);
   ASSERT_TRUE(t);

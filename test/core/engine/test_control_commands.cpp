@@ -65,11 +65,14 @@ TEST_F(ControlCommandsTest, UpdateShiftsTheCoordinateAndKeepsTheOffset) {
   units_.log.plan(makeSignalReply(Interval::kDDI, 0.6, 0, "", 2.006, units_.status));
   const double sso = units_.status.sso;
   ControlCommands::update(units_, Variable::kSS, 10.0);  // delta 7
-  EXPECT_EQ(units_.measured.pose.s, 10.0);
+  // The base takes the whole metres: the path state holds offsets from SS = 10.
+  const CoordinateBase& base = units_.base;
+  EXPECT_EQ(base.ssBase(), 10.0);
+  EXPECT_EQ(units_.measured.pose.s, 0.0);
   EXPECT_EQ(units_.status.ss, 10.0);
   EXPECT_EQ(units_.status.sso, sso);
-  EXPECT_EQ(units_.motion.latch().s0, 7.0);
-  EXPECT_EQ(units_.signals[Interval::kSSI].reference, 10.0);
+  EXPECT_EQ(base.ss(units_.motion.latch().s0), 7.0);
+  EXPECT_EQ(base.ss(units_.signals[Interval::kSSI].reference), 10.0);
   std::vector<Reply> out = units_.log.takeReplies();
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].variable, "SS");
@@ -138,7 +141,8 @@ TEST_F(ControlCommandsTest, TerminateIdleOnlyAcknowledges) {
 }
 
 TEST_F(ControlCommandsTest, TerminateEndsTheExecutingCommandAndStartsTheNext) {
-  units_.motion.start(queued(1), units_.measured.pose, &units_.profiler, units_.parameters, false);
+  units_.motion.start(queued(1), units_.measured.pose, units_.base, &units_.profiler,
+                      units_.parameters, false);
   units_.fifo.push(queued(2));
   units_.controls.defer(control(ControlCommand::Kind::kTerminate), 3);
   ControlCommands::applyDeferred(units_);

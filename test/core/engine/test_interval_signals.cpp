@@ -19,7 +19,7 @@ WheelSpeedPiece constant(double vr, double vl) {
 
 TEST(IntervalSignalsTest, InactiveUntilSet) {
   IntervalSignals signals;
-  const ConditionModel m(constant(0.5, 0.5), PathState{}, true, LegParameters{});
+  const ConditionModel m(constant(0.5, 0.5), PathState{}, true, LegParameters{}, CoordinateBase{});
   EXPECT_FALSE(signals[Interval::kSSI].active);
   EXPECT_FALSE(signals.locate(Interval::kSSI, m, 100.0));
 }
@@ -30,7 +30,8 @@ TEST(IntervalSignalsTest, SSIEveryIntervalFromTheSet) {
   EXPECT_TRUE(signals[Interval::kSSI].active);
   EXPECT_EQ(signals[Interval::kSSI].reference, 2.0);
   // SS = 2 + 0.5 t reaches 2.1 at t = 0.2.
-  const ConditionModel m(constant(0.5, 0.5), PathState{0, 0, 0, 2.0}, true, LegParameters{});
+  const ConditionModel m(constant(0.5, 0.5), PathState{0, 0, 0, 2.0}, true, LegParameters{},
+                         CoordinateBase{});
   const std::optional<IntervalSignals::Crossing> c = signals.locate(Interval::kSSI, m, 1.0);
   ASSERT_TRUE(c);
   EXPECT_NEAR(c->time, 0.2, 1e-12);
@@ -46,7 +47,8 @@ TEST(IntervalSignalsTest, DDIBackwardsCrossesTheLowerThreshold) {
   IntervalSignals signals;
   signals.set(Interval::kDDI, 0.5, PathState{0, 0, 1.0, 0});
   // Spin right: DD = 1 + (-0.18 - 0.18) / 0.36 t = 1 - t reaches 0.5 at t = 0.5.
-  const ConditionModel m(constant(-0.18, 0.18), PathState{0, 0, 1.0, 0}, true, LegParameters{});
+  const ConditionModel m(constant(-0.18, 0.18), PathState{0, 0, 1.0, 0}, true, LegParameters{},
+                         CoordinateBase{});
   const std::optional<IntervalSignals::Crossing> c = signals.locate(Interval::kDDI, m, 2.0);
   ASSERT_TRUE(c);
   EXPECT_NEAR(c->time, 0.5, 1e-12);
@@ -57,7 +59,7 @@ TEST(IntervalSignalsTest, ResetStopsTheSignals) {
   IntervalSignals signals;
   signals.set(Interval::kSSI, 0.1, PathState{});
   signals.reset(Interval::kSSI);
-  const ConditionModel m(constant(0.5, 0.5), PathState{}, true, LegParameters{});
+  const ConditionModel m(constant(0.5, 0.5), PathState{}, true, LegParameters{}, CoordinateBase{});
   EXPECT_FALSE(signals.locate(Interval::kSSI, m, 10.0));
 }
 

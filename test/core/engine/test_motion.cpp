@@ -43,8 +43,8 @@ TEST_F(MotionTest, IdleAtFirst) {
 }
 
 TEST_F(MotionTest, TurnTargetsAndLatches) {
-  const std::string note =
-      motion_.start(queued(4, Operation::kTurn, 0.3, 0.5), pose_, &profiler_, params_, false);
+  const std::string note = motion_.start(queued(4, Operation::kTurn, 0.3, 0.5), pose_,
+                                         CoordinateBase{}, &profiler_, params_, false);
   EXPECT_EQ(note, "");
   EXPECT_EQ(motion_.id(), 4u);
   EXPECT_EQ(motion_.tag(), "t4");
@@ -57,14 +57,16 @@ TEST_F(MotionTest, TurnTargetsAndLatches) {
 }
 
 TEST_F(MotionTest, SpinLatchesOnlyTheHeadingAndGostraightNotIt) {
-  motion_.start(queued(1, Operation::kSpin, 0.2), pose_, &profiler_, params_, false);
+  motion_.start(queued(1, Operation::kSpin, 0.2), pose_, CoordinateBase{}, &profiler_, params_,
+                false);
   EXPECT_TRUE(motion_.spin());
   EXPECT_EQ(profiler_.rightTarget(), 0.2);
   EXPECT_EQ(profiler_.leftTarget(), -0.2);
   EXPECT_EQ(motion_.latch().d0, 0.5);
   EXPECT_EQ(motion_.latch().s0, 0.0);
   const PathState later{5.0, 6.0, 7.0, 8.0};
-  motion_.start(queued(2, Operation::kGoStraight, 0.2), later, &profiler_, params_, false);
+  motion_.start(queued(2, Operation::kGoStraight, 0.2), later, CoordinateBase{}, &profiler_,
+                params_, false);
   EXPECT_EQ(motion_.latch().d0, 0.5);  // kept from the spin
   EXPECT_EQ(motion_.latch().x0, 5.0);
   EXPECT_EQ(motion_.latch().s0, 8.0);
@@ -72,8 +74,8 @@ TEST_F(MotionTest, SpinLatchesOnlyTheHeadingAndGostraightNotIt) {
 
 TEST_F(MotionTest, TargetsScaledByOneFactorWithANote) {
   // turn with 0.5 in 1.5: 2.04 and 0.96 m/s, scaled by 1 / 2.04 to 1 and 0.96 / 2.04.
-  const std::string note =
-      motion_.start(queued(1, Operation::kTurn, 1.5, 0.5), pose_, &profiler_, params_, false);
+  const std::string note = motion_.start(queued(1, Operation::kTurn, 1.5, 0.5), pose_,
+                                         CoordinateBase{}, &profiler_, params_, false);
   EXPECT_NEAR(profiler_.rightTarget(), 1.0, 1e-15);
   EXPECT_NEAR(profiler_.leftTarget(), 0.96 / 2.04, 1e-15);
   EXPECT_EQ(note,
@@ -90,12 +92,13 @@ TEST_F(MotionTest, ConditionsArmedOnTheSideOfTheirStartValue) {
   QueuedCommand q = queued(1, Operation::kGoStraight, 0.4);
   q.command.until = {until(Variable::kSSO, 1.0), until(Variable::kSS, 2.0),
                      until(Variable::kSSO, 0.0)};
-  motion_.start(q, pose_, &profiler_, params_, false);
+  motion_.start(q, pose_, CoordinateBase{}, &profiler_, params_, false);
   ASSERT_EQ(motion_.armed().size(), 3u);
   EXPECT_EQ(motion_.armed()[0].side, +1);  // SSO 0 -> 1
   EXPECT_EQ(motion_.armed()[1].side, -1);  // SS 3 -> 2
   EXPECT_EQ(motion_.armed()[2].side, 0);   // SSO already 0
-  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_);
+  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_,
+                             CoordinateBase{});
   EXPECT_EQ(motion_.satisfiedNow(model), std::optional<std::size_t>(2));
 }
 
@@ -104,8 +107,9 @@ TEST_F(MotionTest, FirstReachedIsTheEarliest) {
   profiler_.reset(0.4, 0.4);
   QueuedCommand q = queued(1, Operation::kGoStraight, 0.4);
   q.command.until = {until(Variable::kSSO, 1.0), until(Variable::kSSO, 0.4)};
-  motion_.start(q, pose_, &profiler_, params_, false);
-  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_);
+  motion_.start(q, pose_, CoordinateBase{}, &profiler_, params_, false);
+  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_,
+                             CoordinateBase{});
   const std::optional<ExecutingMotion::Reached> r = motion_.firstReached(model, 10.0);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->index, 1u);
@@ -118,8 +122,9 @@ TEST_F(MotionTest, AndStopBrakesOnceAndIsDoneAtRest) {
   QueuedCommand q = queued(1, Operation::kGoStraight, 0.4);
   q.command.until = {until(Variable::kSSO, 1.0)};
   q.command.stop = true;
-  motion_.start(q, pose_, &profiler_, params_, false);
-  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_);
+  motion_.start(q, pose_, CoordinateBase{}, &profiler_, params_, false);
+  const ConditionModel model(profiler_.piece(), pose_, profiler_.constantSpeed(), params_,
+                             CoordinateBase{});
   // 1 - 0.4 t = 0.4^2 / (2 * 0.5): t = 2.1 s.
   const std::optional<double> t = motion_.brakeInstant(model, 5.0);
   ASSERT_TRUE(t);
@@ -135,10 +140,11 @@ TEST_F(MotionTest, AndStopBrakesOnceAndIsDoneAtRest) {
 }
 
 TEST_F(MotionTest, LatchRollbackAndShift) {
-  motion_.start(queued(1, Operation::kGoStraight, 0.4), pose_, &profiler_, params_, false);
+  motion_.start(queued(1, Operation::kGoStraight, 0.4), pose_, CoordinateBase{}, &profiler_,
+                params_, false);
   motion_.markTick();
-  motion_.start(queued(2, Operation::kGoStraight, 0.4), PathState{9, 9, 9, 9}, &profiler_, params_,
-                false);
+  motion_.start(queued(2, Operation::kGoStraight, 0.4), PathState{9, 9, 9, 9}, CoordinateBase{},
+                &profiler_, params_, false);
   motion_.shiftLatch(&Latch::x0, 1.0);
   EXPECT_EQ(motion_.latch().x0, 10.0);
   motion_.rollback();

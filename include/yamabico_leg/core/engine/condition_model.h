@@ -6,6 +6,7 @@
 
 #include <optional>
 
+#include "yamabico_leg/core/engine/coordinate_base.h"
 #include "yamabico_leg/core/event_locator.h"
 #include "yamabico_leg/core/leg_parameters.h"
 #include "yamabico_leg/core/motion_command.h"
@@ -31,11 +32,12 @@ struct ArmedCondition {
 // A value within this of its target when the condition is armed is satisfied at once.
 constexpr double kArmTolerance = 1e-9;
 
-// One piece: wheel speeds v(t) = c0 + c1 t for t in [0, h] from the pose `start`.
+// One piece: wheel speeds v(t) = c0 + c1 t for t in [0, h] from the pose `start`, whose s and
+// theta are offsets from `base`.
 class ConditionModel {
  public:
   ConditionModel(const WheelSpeedPiece& piece, const PathState& start, bool constant_speed,
-                 const LegParameters& parameters);
+                 const LegParameters& parameters, const CoordinateBase& base);
 
   // SS(t) and DD(t): integrals of the centre speed and of the yaw rate (VR - VL) / tread.
   Quadratic arcLength() const;
@@ -45,8 +47,10 @@ class ConditionModel {
   // speed, the right wheel's for spin). Nothing for XX YY XXO YYO (not polynomial), STR, CNS.
   std::optional<Quadratic> quadratic(const TerminatingCondition& condition, const Latch& latch,
                                      bool spin) const;
-  // The condition's value at t = 0 (kVariable and kSpeed).
+  // The condition's value at t = 0 (kVariable and kSpeed); SS and DD as offsets from the base.
   double value(const TerminatingCondition& condition, const Latch& latch, bool spin) const;
+  // The condition's target k in the terms of value(): an absolute SS or DD as its offset.
+  double target(const TerminatingCondition& condition) const;
   // First t in [0, h] at which the armed condition holds.
   std::optional<double> locate(const ArmedCondition& armed, const Latch& latch, bool spin,
                                double h) const;
@@ -64,6 +68,7 @@ class ConditionModel {
  private:
   WheelSpeedPiece piece_;
   PathState start_;
+  CoordinateBase base_;
   bool constant_speed_;
   double tread_;
   double acceleration_;

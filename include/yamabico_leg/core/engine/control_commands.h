@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "yamabico_leg/core/engine/condition_model.h"
+#include "yamabico_leg/core/engine/coordinate_base.h"
 #include "yamabico_leg/core/leg_variables.h"
 #include "yamabico_leg/core/motion_command.h"
 #include "yamabico_leg/core/path_integration.h"
@@ -33,8 +34,10 @@ struct Coordinate {
 };
 // XX YY DD SS; nothing for the other variables.
 const Coordinate* coordinateOf(Variable variable);
-// The planar pose of a path state (x, y, theta).
-inline Pose2 worldPoseOf(const PathState& state) { return Pose2{state.x, state.y, state.theta}; }
+// The planar pose of a path state (x, y, theta), its heading absolute (DD).
+inline Pose2 worldPoseOf(const PathState& state, const CoordinateBase& base) {
+  return Pose2{state.x, state.y, base.dd(state.theta)};
+}
 
 class ControlCommands {
  public:
@@ -46,6 +49,9 @@ class ControlCommands {
   // An update of XX YY or DD also moves the world correction (WorldCorrection::moved), so that
   // the odometry pose does not move. `reply`: the VALUE reply `update`.
   static void update(EngineUnits& units, Variable variable, double value, bool reply = true);
+  // Moves the whole metres of s and the whole turns of theta into the base (CoordinateBase)
+  // once they pass kRebaseAt: every offset along them shifts, nothing absolute changes.
+  static void rebase(EngineUnits& units);
   // The localizer's `world_from_odom` (world_from_tf): the world pose follows it as one update of
   // XX YY DD (latches, signals and planned replies move with it), without replies; then the
   // correction is `world_from_odom` itself.

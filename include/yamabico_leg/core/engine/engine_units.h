@@ -12,6 +12,7 @@
 
 #include "yamabico_leg/core/command_fifo.h"
 #include "yamabico_leg/core/engine/control_commands.h"
+#include "yamabico_leg/core/engine/coordinate_base.h"
 #include "yamabico_leg/core/engine/interval_signals.h"
 #include "yamabico_leg/core/engine/motion.h"
 #include "yamabico_leg/core/engine/odometry_step.h"
@@ -127,6 +128,7 @@ struct EngineUnits {
   ControlCommands controls;
   Safety safety;
   WorldCorrection world;            // world_from_odom (doc/frames.md "Frames")
+  CoordinateBase base;              // of the path states' s and theta
   std::vector<PlanRecord> journal;  // of the period planned at the last tick, in order
   uint32_t next_id = 1;             // of the next accepted motion command
   Measurement measured;

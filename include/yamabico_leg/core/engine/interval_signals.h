@@ -24,7 +24,7 @@ struct IntervalSignal {
   double reference = 0.0;  // SS (or DD) at the last signal or at the set
 };
 
-// SS for SSI, DD for DDI.
+// SS for SSI, DD for DDI: the path state's offsets (CoordinateBase).
 double signalledValue(Interval interval, const PathState& pose);
 
 // At most this many signals a control period at the fastest possible motion (doc/semantics.md,

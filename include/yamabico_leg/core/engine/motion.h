@@ -28,11 +28,11 @@ class ExecutingMotion {
   // `speed` conditions look at the right wheel for spin, at the centre otherwise (paper 2.2.1).
   bool spin() const { return id_ != 0 && command_.operation == Operation::kSpin; }
 
-  // Starts `queued` at `pose`: latches the references of the variables its operation affects,
-  // sets the wheel targets (scaled to max_wheel_speed) and arms its conditions. Returns the
-  // speed-limit note ("" when not limited; always "" when `quiet`).
-  std::string start(QueuedCommand queued, const PathState& pose, TransientProfiler* profiler,
-                    const LegParameters& parameters, bool quiet);
+  // Starts `queued` at `pose` (s and theta offsets from `base`): latches the references of the
+  // variables its operation affects, sets the wheel targets (scaled to max_wheel_speed) and arms
+  // its conditions. Returns the speed-limit note ("" when not limited; always "" when `quiet`).
+  std::string start(QueuedCommand queued, const PathState& pose, const CoordinateBase& base,
+                    TransientProfiler* profiler, const LegParameters& parameters, bool quiet);
   // The idle command: brake to rest, no conditions.
   void idle(TransientProfiler* profiler);
   // Abort: no command, nothing armed (the latch stays).

@@ -53,6 +53,8 @@ class PeriodPlanner {
  private:
   ConditionModel model() const;
   LegVariables cursorStatus() const;
+  // SS (SSI) or DD (DDI) at the cursor, absolute: a SIGNAL reply's value.
+  double signalledStatus(Interval interval) const;
   void start(QueuedCommand queued);
   // Why the started command's absolute `and stop` target can never be reached, or nothing.
   std::optional<std::string> absoluteStopBehind() const;

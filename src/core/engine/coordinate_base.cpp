@@ -1,0 +1,52 @@
+#include "yamabico_leg/core/engine/coordinate_base.h"
+
+namespace yamabico_leg {
+namespace core {
+namespace engine {
+
+void CoordinateBase::turnsTimesTwoPi(double* hi, double* lo) const {
+  *hi = turns_ * kTwoPiHi;
+  *lo = std::fma(turns_, kTwoPiHi, -*hi) + turns_ * kTwoPiLo;
+}
+
+double CoordinateBase::dd(double theta) const {
+  if (turns_ == 0.0) return theta;
+  double hi, lo;
+  turnsTimesTwoPi(&hi, &lo);
+  return hi + (lo + theta);
+}
+
+double CoordinateBase::ddOffset(double dd) const {
+  if (turns_ == 0.0) return dd;
+  double hi, lo;
+  turnsTimesTwoPi(&hi, &lo);
+  return (dd - hi) - lo;  // dd - hi is exact near hi (Sterbenz)
+}
+
+double CoordinateBase::setSs(double ss) {
+  ss_base_ = std::nearbyint(ss);
+  return ss - ss_base_;  // exact: |ss - base| <= 0.5 and ss's spacing is at most the base's
+}
+
+double CoordinateBase::setDd(double dd) {
+  turns_ = std::nearbyint(dd / kTwoPiHi);
+  return ddOffset(dd);
+}
+
+double CoordinateBase::rebaseSs(double s) {
+  if (!(std::abs(s) >= kRebaseAt)) return 0.0;
+  const double metres = std::nearbyint(s);
+  ss_base_ += metres;  // whole numbers below 2^53: exact
+  return -metres;
+}
+
+double CoordinateBase::rebaseDd(double theta) {
+  if (!(std::abs(theta) >= kRebaseAt)) return 0.0;
+  const double turns = std::nearbyint(theta / kTwoPiHi);
+  turns_ += turns;
+  return -(turns * kTwoPiHi + turns * kTwoPiLo);
+}
+
+}  // namespace engine
+}  // namespace core
+}  // namespace yamabico_leg
