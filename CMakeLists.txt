@@ -492,10 +492,12 @@ if(CATKIN_ENABLE_TESTING)
   # (same values, same messages); the node's units; the diagnostics; cfg/Leg.cfg against the
   # parameter schema and the runtime settings' checks; DriverTap's checks of any plugin's readings
   # against a fake WheelDriver; ReplyHistory, the ring behind leg/replies, bounded in messages and
-  # bytes; the sequence outcome; ReplySequencer and the reply lines.
+  # bytes, and from the control and spinner threads at once (also built with TSan by
+  # scripts/tsan); the sequence outcome; ReplySequencer and the reply lines.
   set(YAMABICO_ROS_UNIT_TESTS test_ros_units test_ros_parameters test_node_units
       test_leg_diagnostics test_leg_config_schema test_driver_tap test_reply_history
-      test_sequence_outcome test_reply_sequencer test_run_watch test_run_id)
+      test_reply_history_threads test_sequence_outcome test_reply_sequencer test_run_watch
+      test_run_id)
   foreach(name ${YAMABICO_ROS_UNIT_TESTS})
     yamabico_require_test_files(test/ros/unit/${name}.cpp)
     catkin_add_gtest(${name} test/ros/unit/${name}.cpp)
