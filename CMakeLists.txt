@@ -462,13 +462,15 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} yamabico_leg_boards GTest::gtest_main)
   endforeach()
   # The codecs against scripts/board_emulator (two implementations written apart), and the
-  # drivers' core on it (BoardSession above the protocols); board_emulator_process.h runs it.
-  foreach(name test_board_emulator_codec test_board_session_emulator)
+  # drivers' core on it (BoardSession above the protocols), also on leg_node's threads (built
+  # with TSan by scripts/tsan too); board_emulator_process.h runs it.
+  foreach(name test_board_emulator_codec test_board_session_emulator test_board_session_threads)
     yamabico_require_test_files(test/boards/${name}.cpp test/boards/board_emulator_process.h)
     catkin_add_gtest(${name} test/boards/${name}.cpp)
     target_link_libraries(${name} yamabico_leg_boards GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
+  target_include_directories(test_board_session_threads PRIVATE src/ros)
   # scripts/board_emulator over its pseudo-terminal: bytes from the manuals and an independent CRC.
   yamabico_require_test_files(test/tools/test_board_emulator.py scripts/board_emulator)
   catkin_run_tests_target(tools board_emulator board_emulator.xml
