@@ -36,8 +36,7 @@ using boards::SessionDiagnostics;
 using Emulator = test::BoardEmulatorProcess;
 using Outcome = BoardSession::Outcome;
 
-constexpr int kPeriods = 300;  // 3 s at 100 Hz
-constexpr int kUnplugs = 2;    // at 0.8 s and 1.8 s, each 0.3 s long
+constexpr int kUnplugs = 2;  // each 0.5 s after a connect, 0.3 s long
 
 std::unique_ptr<boards::BoardProtocol> makeProtocol(const std::string& name) {
   if (name == "roboclaw") {
@@ -79,20 +78,27 @@ struct PublishSide {
   }
 };
 
-// The control thread's record of the cycles it ran.
+// The control thread's record of the cycles it ran, and what it tells the main thread.
 struct ControlSide {
+  int periods = 0;
+  int pushed = 0;
   int readings = 0;
   int faults = 0;
   int bad = 0;
+  std::atomic<int> connects{0};   // connections made (the first and each reconnection)
+  std::atomic<bool> done{false};  // set by the main thread
 };
 
 void runControlThread(BoardSession& session, HandoffQueue<Snapshot>& queue, ControlSide* side) {
   auto next = std::chrono::steady_clock::now();
   boards::SerialPort::Clock::time_point last_stamp{};
-  for (int period = 0; period < kPeriods; ++period) {
+  bool connected = false;
+  for (int period = 0; !side->done.load(); ++period, ++side->periods) {
     // Back and forth every half second, so that the emulated wheels move.
     const double speed = (period / 50) % 2 == 0 ? 4.0 : -4.0;
     const BoardSession::Cycle cycle = session.cycle(speed, speed);
+    if (session.connected() && !connected) ++side->connects;
+    connected = session.connected();
     if (cycle.outcome == Outcome::kFault) ++side->faults;
     if (cycle.outcome == Outcome::kReading) {
       ++side->readings;
@@ -104,6 +110,7 @@ void runControlThread(BoardSession& session, HandoffQueue<Snapshot>& queue, Cont
     if (period % 5 == 0) {
       queue.push(Snapshot{period, session.diagnostics()});
       queue.flush();
+      ++side->pushed;
     }
     next += std::chrono::milliseconds(10);
     std::this_thread::sleep_until(next);
@@ -114,7 +121,7 @@ class SessionThreads : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SessionThreads, ControlThreadCyclesWhileThePublishThreadReadsItsDiagnostics) {
   Emulator emulator({GetParam(), "--counts-per-rev", "2000", "--vanish-for", "0.3", "--drop",
-                     "0.02", "--corrupt", "0.02"});
+                     "0.03", "--corrupt", "0.04"});
   const std::unique_ptr<boards::BoardProtocol> protocol = makeProtocol(GetParam());
   boards::SessionSettings settings;
   settings.port = emulator.link();
@@ -128,15 +135,21 @@ TEST_P(SessionThreads, ControlThreadCyclesWhileThePublishThreadReadsItsDiagnosti
   queue.start([&publish](Snapshot& s) { publish.receive(s); }, "tsan_publish");
   ControlSide control;
   std::thread control_thread([&] { runControlThread(session, queue, &control); });
-  for (int unplug = 0; unplug < kUnplugs; ++unplug) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(unplug == 0 ? 800 : 1000));
-    emulator.signal(SIGUSR1);  // the board vanishes, as a USB board unplugged
+  // Each unplug half a second into a connection; the run ends half a second after the last
+  // reconnection.
+  for (int connects = 1; connects <= kUnplugs + 1; ++connects) {
+    EXPECT_TRUE(Emulator::waitFor([&] { return control.connects.load() >= connects; }, 5.0))
+        << "connection " << connects;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    if (connects <= kUnplugs) emulator.signal(SIGUSR1);  // gone, as a USB board unplugged
   }
+  control.done = true;
   control_thread.join();
   queue.stop();
   session.shutdown();  // the main thread's again (ControlLoop::stop)
   const SessionDiagnostics final_diagnostics = session.diagnostics();
 
+  RecordProperty("periods", control.periods);
   RecordProperty("readings", control.readings);
   RecordProperty("faults", control.faults);
   RecordProperty("reconnects", static_cast<int>(final_diagnostics.reconnects));
@@ -144,13 +157,13 @@ TEST_P(SessionThreads, ControlThreadCyclesWhileThePublishThreadReadsItsDiagnosti
   RecordProperty("checksum_errors", static_cast<int>(final_diagnostics.checksum_errors));
   EXPECT_EQ(control.bad, 0);
   EXPECT_EQ(publish.bad, 0);
-  EXPECT_EQ(publish.received, kPeriods / 5);  // every copy once, in order
-  EXPECT_GT(control.readings, kPeriods / 2);
+  EXPECT_EQ(publish.received, control.pushed);  // every copy once, in order
+  EXPECT_GT(control.readings, control.periods / 3);
   EXPECT_EQ(final_diagnostics.faults, static_cast<std::uint64_t>(control.faults));
   EXPECT_GE(control.faults, kUnplugs);
   EXPECT_GE(final_diagnostics.reconnects, static_cast<std::uint64_t>(kUnplugs));
   EXPECT_LE(final_diagnostics.reconnects, final_diagnostics.faults);
-  // The replies the emulator dropped and corrupted were counted (2 % of about 600 exchanges).
+  // The replies the emulator dropped (3 %) and corrupted (4 %) were counted: about 500 exchanges.
   EXPECT_GT(final_diagnostics.missed_replies, 0u);
   EXPECT_GT(final_diagnostics.checksum_errors, 0u);
   EXPECT_LE(publish.last.missed_replies, final_diagnostics.missed_replies);
