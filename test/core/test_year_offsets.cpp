@@ -26,9 +26,9 @@ constexpr double kLimit = 120.0;
 // rest: SS(T - d) = k - a d^2 / 2), and a value rounded by half an ulp of DD = 1e7 (9.3e-10 rad)
 // moves the instant by sqrt(2 * 9.3e-10 / a) = 6e-5 s: there the instant is compared to that.
 // The speeds at that instant are as ill-conditioned: they differ by the acceleration times the
-// instant's difference (`and_stop_signals.leg`: the last SSI signal lies on the `and stop`
-// landing, reached 7e-12 m before rest at the year's clock spacing, at 2.7e-6 m/s against
-// 2.9e-8 m/s fresh).
+// instant's difference (and_stop_signals.leg: the last SSI and DDI signals lie on the `and stop`
+// landings, reached within 1e-10 m of wheel travel before rest at the year's clock spacing, at
+// up to 1e-5 m/s against 3e-8 m/s fresh).
 constexpr double kRestSpeed = 1e-3;    // m/s
 constexpr double kRestInstant = 2e-4;  // s
 
