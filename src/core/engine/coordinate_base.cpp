@@ -3,6 +3,15 @@
 namespace yamabico_leg {
 namespace core {
 namespace engine {
+namespace {
+
+// An offset to move into the base: past the threshold and finite (a broken reading, which the
+// engine refuses elsewhere, leaves the base finite).
+bool rebased(double offset) {
+  return std::abs(offset) >= CoordinateBase::kRebaseAt && std::isfinite(offset);
+}
+
+}  // namespace
 
 void CoordinateBase::turnsTimesTwoPi(double* hi, double* lo) const {
   *hi = turns_ * kTwoPiHi;
@@ -34,14 +43,14 @@ double CoordinateBase::setDd(double dd) {
 }
 
 double CoordinateBase::rebaseSs(double s) {
-  if (!(std::abs(s) >= kRebaseAt)) return 0.0;
+  if (!rebased(s)) return 0.0;
   const double metres = std::nearbyint(s);
   ss_base_ += metres;  // whole numbers below 2^53: exact
   return -metres;
 }
 
 double CoordinateBase::rebaseDd(double theta) {
-  if (!(std::abs(theta) >= kRebaseAt)) return 0.0;
+  if (!rebased(theta)) return 0.0;
   const double turns = std::nearbyint(theta / kTwoPiHi);
   turns_ += turns;
   return -(turns * kTwoPiHi + turns * kTwoPiLo);

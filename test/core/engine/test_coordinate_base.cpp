@@ -69,11 +69,14 @@ TEST(CoordinateBaseTest, RebaseMovesWholeTurnsPastTheThreshold) {
   EXPECT_NEAR(base.ddOffset(100.0), 100.0 - 100.53096491487338, 1e-14);
 }
 
-TEST(CoordinateBaseTest, NotANumberMovesNothing) {
+TEST(CoordinateBaseTest, NotAFiniteOffsetMovesNothing) {
   CoordinateBase base;
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(base.rebaseSs(nan), 0.0);
   EXPECT_EQ(base.rebaseDd(nan), 0.0);
+  EXPECT_EQ(base.rebaseSs(inf), 0.0);
+  EXPECT_EQ(base.rebaseDd(-inf), 0.0);
   EXPECT_EQ(base.ssBase(), 0.0);
   EXPECT_EQ(base.turns(), 0.0);
 }
