@@ -33,8 +33,11 @@ BURST = 1000
 BIG = 1 << 20  # bytes of a big tag / name
 # A second after the last oversized input leg_node gives the heap's free pages back (HeapTrim):
 # glibc's mmap threshold rises after the first 1 MB block is freed, later ones come from the heap,
-# and without the trim their pages stay resident.
-RSS_MARGIN_KB = 4 * 1024
+# and without the trim their pages stay resident: 15.7 MB above the base 15 s after the burst
+# (2026-12-24, the trim taken out). With it, what stays is the pages that small blocks made during
+# the burst pin (the replies kept and queued meanwhile): 1.9 to 4.7 MB above the base in 7 runs,
+# the most on a loaded machine. The bound lies between the two.
+RSS_MARGIN_KB = 8 * 1024
 RSS_WAIT = 15.0  # s
 MAX_SHOWN = 64
 MAX_DETAIL = 1024 + 33  # kMaxReplyDetailBytes and the longest cut marker (core/reply.h)
