@@ -93,9 +93,13 @@ class BoardDriverTest(unittest.TestCase):
         what that quantisation allows of the pose the true wheel angles drive the base to."""
         _, left, right = self.leg.wheels()
         truth = self.emulator.truth()
+        # One count, and for ODrive the text of its positions: turns printed with six decimals
+        # (printf's %f, as the firmware's `f` reply), half a unit off at the reading the angle
+        # counts from and at the last.
         q = self.quantum()
+        text = 2.0 * math.pi * 1e-6 / self.gear if self.board == "odrive" else 0.0
         for name, node, true in (("left", left, truth["left"]), ("right", right, truth["right"])):
-            self.assertLessEqual(abs(node - true), q + 1e-9,
+            self.assertLessEqual(abs(node - true), q + text + 1e-9,
                                  "%s: %s wheel %.6f rad, truth %.6f (one count %.6f)" %
                                  (label, name, node, true, q))
         x, y, yaw = self.leg.pose()
