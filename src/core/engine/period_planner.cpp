@@ -64,15 +64,14 @@ std::optional<std::string> PeriodPlanner::absoluteStopBehind() const {
       (c.variable != Variable::kSS && c.variable != Variable::kDD)) {
     return std::nullopt;
   }
-  const double way = model().target(c) - (c.variable == Variable::kSS ? pose_.s : pose_.theta);
+  const ConditionModel here = model();
+  const double way = here.target(c) - here.value(c, motion.latch(), motion.spin());
   if (std::abs(way) <= kArmTolerance) return std::nullopt;  // reached at once
   const int direction = offsetDirection(motion.command(), c.variable);
   if (direction == (way > 0.0 ? 1 : -1)) return std::nullopt;
   return "and stop: until " + c.describe() + ": the target is behind the motion (" +
          variableName(c.variable) + " is " +
-         formatNumber(
-             c.variable == Variable::kSS ? units_.base.ss(pose_.s) : units_.base.dd(pose_.theta),
-             NumberFormat::kShort) +
+         formatNumber(cursorStatus().value(c.variable), NumberFormat::kShort) +
          (direction == 0 ? " and the command does not move it)"
                          : std::string(" and goes ") + (direction > 0 ? "up)" : "down)"));
 }
